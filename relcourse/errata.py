@@ -1,10 +1,11 @@
 r"""The source paper's errors, shown by numbers: printed formulas next to the engine.
 
 The source paper (Bajaj, *Visual Appearance of Extended Objects in Special Relativity*)
-has twenty statements that ``shared/paper/ERRATA.md`` marks FAIL: fourteen formulas or
+was checked item by item, 66 equations and claims in all (:func:`checklist`, shipped as
+``relcourse/data/errata_checklist.csv``): 46 hold and twenty fail, fourteen formulas or
 domains and six sentences of text or figure parameters. This module holds each printed
 formula as a ``printed_*`` function, exactly as typeset (misprints included), next to its
-corrected form (``corrected_*``), and :func:`compare` evaluates, for one ERRATA row, the
+corrected form (``corrected_*``), and :func:`compare` evaluates, for one checklist row, the
 printed formula, the corrected formula and the relcourse engine at the row's example
 parameters. Every number is computed here; none is typed in.
 
@@ -16,13 +17,14 @@ parameters. Every number is computed here; none is typed in.
 (False, True)
 
 Conventions are relcourse's (c = 1, observer at rest at the origin, the paper's
-``x_obs^0`` is ``t_obs``); see :mod:`relcourse`. The rows and their example parameters
-follow ERRATA.md; where that file gives no single example (rows 25, 55 and 63), the
-parameters chosen here are recorded in :attr:`Comparison.params`.
+``x_obs^0`` is ``t_obs``); see :mod:`relcourse`. Row numbers are those of the checklist;
+each FAIL row is evaluated at one example of its own (recorded in
+:attr:`Comparison.params`).
 """
 
 __all__ = [
     "FAIL_ROWS",
+    "ChecklistRow",
     "Comparison",
     "compare",
     "corrected_doppler_factor",
@@ -38,6 +40,8 @@ __all__ = [
     "corrected_kappa0",
     "corrected_translated_axis",
     "corrected_visibility_threshold",
+    "checklist",
+    "format_checklist",
     "format_table",
     "printed_doppler_factor",
     "printed_eq11",
@@ -58,6 +62,9 @@ __all__ = [
     "table",
 ]
 
+import csv
+import importlib.resources
+import io
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -82,7 +89,7 @@ def printed_eq11(beta, t_obs):
 
     Notes
     -----
-    Eq. (11), ERRATA row 5: true only for :math:`t_{obs} \ge 0`; see
+    Eq. (11), checklist row 5: true only for :math:`t_{obs} \ge 0`; see
     :func:`corrected_eq11`.
 
     Examples
@@ -101,7 +108,7 @@ def corrected_eq11(beta, t_obs):
 
     Notes
     -----
-    ERRATA row 5; eq. (10) contains :math:`\sqrt{\beta^2 t_{obs}^2} = \beta|t_{obs}|`.
+    checklist row 5; eq. (10) contains :math:`\sqrt{\beta^2 t_{obs}^2} = \beta|t_{obs}|`.
 
     Examples
     --------
@@ -121,7 +128,7 @@ def printed_eq12(beta, t_obs):
 
     Notes
     -----
-    Eq. (12), ERRATA row 6 (a typo: the position is :math:`\beta t_{em}`, which is
+    Eq. (12), checklist row 6 (a typo: the position is :math:`\beta t_{em}`, which is
     :func:`corrected_eq11` for ``t_obs > 0``).
 
     Examples
@@ -148,7 +155,7 @@ def printed_eq17(beta, a, r, theta, phi):
 
     Notes
     -----
-    Eq. (17), ERRATA row 10: the last sign must be minus (:func:`corrected_eq17`); as
+    Eq. (17), checklist row 10: the last sign must be minus (:func:`corrected_eq17`); as
     printed, ``a = 0`` gives :math:`-2\beta\gamma r` instead of 0.
 
     Examples
@@ -168,7 +175,7 @@ def corrected_eq17(beta, a, r, theta, phi):
 
     Notes
     -----
-    ERRATA row 10.
+    checklist row 10.
 
     Examples
     --------
@@ -192,7 +199,7 @@ def printed_translated_axis(center, shift):
 
     Notes
     -----
-    ERRATA row 13: it ignores :math:`|\mathbf a|` and :math:`k|\mathbf c|`, and divides
+    checklist row 13: it ignores :math:`|\mathbf a|` and :math:`k|\mathbf c|`, and divides
     by zero for :math:`\mathbf a \perp \hat{\boldsymbol\varphi}`; see
     :func:`corrected_translated_axis`.
 
@@ -223,7 +230,7 @@ def corrected_translated_axis(center, shift, k=1.0):
 
     Notes
     -----
-    ERRATA row 13.
+    checklist row 13.
 
     Examples
     --------
@@ -242,7 +249,7 @@ def printed_eq22(beta, x_rest, lam, t_obs):
 
     Notes
     -----
-    Eq. (22), ERRATA row 14: valid only where the image lies at x > 0; see
+    Eq. (22), checklist row 14: valid only where the image lies at x > 0; see
     :func:`corrected_eq22`.
 
     Examples
@@ -262,7 +269,7 @@ def corrected_eq22(beta, x_rest, lam, t_obs):
 
     Notes
     -----
-    ERRATA row 14.
+    checklist row 14.
 
     Examples
     --------
@@ -283,7 +290,7 @@ def printed_eq23_asymptote(beta, t_obs, y):
 
     Notes
     -----
-    ERRATA row 17: the centre offset :math:`\beta\gamma^2 t_{obs}` is missing
+    checklist row 17: the centre offset :math:`\beta\gamma^2 t_{obs}` is missing
     (:func:`corrected_eq23_asymptote`); ``t_obs`` is accepted and ignored, as in print.
 
     Examples
@@ -302,7 +309,7 @@ def corrected_eq23_asymptote(beta, t_obs, y):
 
     Notes
     -----
-    ERRATA row 17.
+    checklist row 17.
 
     Examples
     --------
@@ -320,7 +327,7 @@ def printed_kappa0(t_obs):
 
     Notes
     -----
-    ERRATA row 27: a curvature is not negative; :func:`corrected_kappa0`.
+    checklist row 27: a curvature is not negative; :func:`corrected_kappa0`.
 
     Examples
     --------
@@ -338,7 +345,7 @@ def corrected_kappa0(t_obs):
 
     Notes
     -----
-    ERRATA row 27.
+    checklist row 27.
 
     Examples
     --------
@@ -376,7 +383,7 @@ def printed_doppler_factor(beta, a, xp, t_obs):
 
     Notes
     -----
-    ERRATA row 32: (doppler7) sets :math:`d^0 = 0`, but the event ``d`` of (doppler2) is
+    checklist row 32: (doppler7) sets :math:`d^0 = 0`, but the event ``d`` of (doppler2) is
     at lab time :math:`\gamma\boldsymbol\beta\cdot\mathbf x'`; wrong whenever
     :math:`\boldsymbol\beta\cdot\mathbf x' \ne 0`. See :func:`corrected_doppler_factor`.
 
@@ -404,7 +411,7 @@ def corrected_doppler_factor(beta, a, xp, t_obs):
 
     Notes
     -----
-    ERRATA rows 31-32.
+    checklist rows 31-32.
 
     Examples
     --------
@@ -427,7 +434,7 @@ def printed_eq36(t, l, alpha, v0, x0):
 
     Notes
     -----
-    ERRATA row 43: two typos (a missing factor :math:`1-v_i^2` and
+    checklist row 43: two typos (a missing factor :math:`1-v_i^2` and
     :math:`\sqrt{1-v_i}` for :math:`\sqrt{1-v_i^2}`); :func:`corrected_eq36`.
 
     Examples
@@ -450,7 +457,7 @@ def corrected_eq36(t, l, alpha, v0, x0):
 
     Notes
     -----
-    ERRATA row 43 (and eqs. 33-35).
+    checklist row 43 (and eqs. 33-35).
 
     Examples
     --------
@@ -470,7 +477,7 @@ def printed_eq42(l_rest, alpha, t_obs):
 
     Notes
     -----
-    ERRATA row 54: valid only while the rear end is imaged in front of the observer
+    checklist row 54: valid only while the rear end is imaged in front of the observer
     (:math:`t_{obs}^2 \ge l'/\alpha - l'^2/4`) and :math:`l' < 2/\alpha`; see
     :func:`corrected_eq42`.
 
@@ -513,7 +520,7 @@ def corrected_eq42(l_rest, alpha, t_obs):
 
     Notes
     -----
-    ERRATA rows 49, 50 and 54.
+    checklist rows 49, 50 and 54.
 
     Examples
     --------
@@ -546,7 +553,7 @@ def printed_eq43(t_obs, y, alpha, t):
 
     Notes
     -----
-    ERRATA rows 55-56: the denominator should be :math:`2(1 - t_{obs}^2\alpha^2)`, and
+    checklist rows 55-56: the denominator should be :math:`2(1 - t_{obs}^2\alpha^2)`, and
     then the '+' root is never the emission time; see :func:`corrected_eq43`.
 
     Examples
@@ -567,7 +574,7 @@ def printed_eq43second(t_obs, y, alpha, t):
 
     Notes
     -----
-    ERRATA row 55; :func:`corrected_eq43`.
+    checklist row 55; :func:`corrected_eq43`.
 
     Examples
     --------
@@ -590,7 +597,7 @@ def corrected_eq43(t_obs, y, alpha, root="-"):
 
     Notes
     -----
-    ERRATA rows 55-56 (eqs. 43, 43second).
+    checklist rows 55-56 (eqs. 43, 43second).
 
     Examples
     --------
@@ -620,7 +627,7 @@ def printed_eq45(y, alpha, v0):
 
     Notes
     -----
-    ERRATA row 60: this is minus the emission time (the light-travel time) for y > 0;
+    checklist row 60: this is minus the emission time (the light-travel time) for y > 0;
     see :func:`corrected_eq45`.
 
     Examples
@@ -641,7 +648,7 @@ def corrected_eq45(y, alpha, v0):
 
     Notes
     -----
-    ERRATA row 60.
+    checklist row 60.
 
     Examples
     --------
@@ -661,7 +668,7 @@ def printed_eq47(r, theta, phi, alpha):
 
     Notes
     -----
-    ERRATA row 63: the sign is wrong (light seen at 0 left before 0);
+    checklist row 63: the sign is wrong (light seen at 0 left before 0);
     :func:`corrected_eq47`. Eq. (49) survives because x(t) is even in t when v0 = 0.
 
     Examples
@@ -681,7 +688,7 @@ def corrected_eq47(r, theta, phi, alpha):
 
     Notes
     -----
-    ERRATA row 63.
+    checklist row 63.
 
     Examples
     --------
@@ -699,7 +706,7 @@ def printed_visibility_threshold(alpha, v0=0.0, x0=0.0):
 
     Notes
     -----
-    ERRATA row 66: true only for ``v0 = x0 = 0``; ``v0`` and ``x0`` are accepted and
+    checklist row 66: true only for ``v0 = x0 = 0``; ``v0`` and ``x0`` are accepted and
     ignored, as in the text. See :func:`corrected_visibility_threshold`.
 
     Examples
@@ -718,7 +725,7 @@ def corrected_visibility_threshold(alpha, v0=0.0, x0=0.0):
 
     Notes
     -----
-    ERRATA rows 53 and 66; NUMERICS.md.
+    checklist rows 53 and 66; docs/numerics.md.
 
     Examples
     --------
@@ -809,7 +816,7 @@ def sphere_image_curvature(motion, radius, direction, t_obs=0.0, h=1e-4):
 
     Notes
     -----
-    ERRATA rows 22-25 (eq. 27) and the paper's remarks on fig. 36 (sec. 3.5): for an
+    checklist rows 22-25 (eq. 27) and the paper's remarks on fig. 36 (sec. 3.5): for an
     accelerating sphere with initial velocity :math:`v_0` the curvature at
     :math:`(\theta, \phi) = (\pi, \pi)` tends to :math:`1 - v_0^2` as
     :math:`\alpha \to 0`.
@@ -856,7 +863,7 @@ def _curvature(curve, s):
 
 def _torsion(curve, s):
     # tau = (r' x r'') . r''' / |r' x r''|^2, the sign of relcourse.symbolic.curve_torsion.
-    # (do Carmo's book, the paper's reference for curves, and ERRATA.md use the opposite.)
+    # (do Carmo's book, the paper's reference for curves, and the checklist use the opposite.)
     d1, d2, d3 = _curve_derivatives(curve, s)
     c = np.cross(d1, d2)
     return float((c @ d3) / (c @ c))
@@ -869,12 +876,12 @@ def _torsion(curve, s):
 
 @dataclass(frozen=True)
 class Comparison:
-    """One ERRATA row evaluated three ways at its example parameters.
+    """One FAIL row of the checklist evaluated three ways at its example parameters.
 
     Attributes
     ----------
     row : int
-        Row number in ERRATA.md.
+        Row number in :func:`checklist`.
     label : str
         The paper's equation label or "text".
     kind : str
@@ -1054,7 +1061,7 @@ def _row29():
                  0.0, rms, None, printed_ok=rms < 1e-9,
                  note="planar proper curves stay planar only if the plane contains beta",
                  extra={"torsion": taus, "torsion_sign": "(r1 x r2).r3/|r1 x r2|^2 as "
-                        "relcourse.symbolic; ERRATA.md uses do Carmo's opposite sign"})
+                        "relcourse.symbolic; do Carmo's book uses the opposite sign"})
 
 
 def _row32():
@@ -1179,7 +1186,7 @@ def _row63():
     x_app = float(apparent_position(m, xp, 0.0)[0])
     return _make(63, "(47)", "formula", "emission time at t_obs = 0 (accelerating sphere)", p,
                  printed_eq47(**p), eng, corrected_eq47(**p),
-                 note="parameters chosen here (ERRATA checks 300 random cases); eq. (49) "
+                 note="parameters chosen here (the check used 300 random cases); eq. (49) "
                  "survives", extra={"x_app_engine": x_app,
                                     "x_app_eq49": float(xp[0] + p["r"] ** 2 * p["alpha"] / 2)})
 
@@ -1203,12 +1210,12 @@ _ROWS = {
     54: _row54, 55: _row55, 56: _row56, 60: _row60, 63: _row63, 66: _row66,
 }
 
-#: The ERRATA.md rows marked FAIL, in order.
+#: The checklist rows marked FAIL, in order.
 FAIL_ROWS = tuple(sorted(_ROWS))
 
 
 def compare(row):
-    """Evaluate one FAIL row of ERRATA.md: printed, engine and corrected values.
+    """Evaluate one FAIL row of the checklist: printed, engine and corrected values.
 
     Parameters
     ----------
@@ -1290,3 +1297,87 @@ def format_table(comparisons=None, digits=6):
             f"{yn[c.printed_ok]} | {yn[c.corrected_ok]} |"
         )
     return "\n".join(lines)
+
+
+# --------------------------------------------------------------------------------------
+# The whole checklist (PASS and FAIL rows)
+# --------------------------------------------------------------------------------------
+
+_CHECKLIST_FILE = "errata_checklist.csv"
+
+
+@dataclass(frozen=True)
+class ChecklistRow:
+    """One checked equation or claim of the source paper.
+
+    Attributes
+    ----------
+    row : int
+        Its number, in the paper's order (1-66).
+    label : str
+        The paper's equation label(s), or where the claim stands ("text", a section).
+    topic : str
+        What the equation or sentence is about.
+    verdict : str
+        ``"PASS"`` or ``"FAIL"`` (an error under the paper's own definitions).
+    kind : str
+        For a FAIL row the sort of error (``"typo"``, ``"sign"``, ``"domain"``,
+        ``"formula"``, ``"text"``, ``"figure"``, ``"minor"``); ``"note"`` for a PASS row
+        with a remark; otherwise empty.
+    finding : str
+        What the check found, in one sentence.
+    """
+
+    row: int
+    label: str
+    topic: str
+    verdict: str
+    kind: str
+    finding: str
+
+
+def checklist():
+    """Every equation and claim of the source paper with the verdict of the check.
+
+    Returns
+    -------
+    tuple of ChecklistRow
+        The 66 rows in order; :data:`FAIL_ROWS` are those with verdict ``"FAIL"``, each of
+        which :func:`compare` evaluates by numbers.
+
+    Examples
+    --------
+    >>> from relcourse import errata
+    >>> rows = errata.checklist()
+    >>> len(rows), sum(r.verdict == "FAIL" for r in rows)
+    (66, 20)
+    >>> r = rows[13]
+    >>> r.row, r.label, r.verdict, r.kind
+    (14, '(22)', 'FAIL', 'domain')
+    """
+    text = importlib.resources.files("relcourse").joinpath("data", _CHECKLIST_FILE).read_text(
+        encoding="utf-8")
+    lines = [ln for ln in text.splitlines() if not ln.startswith("#")]
+    reader = csv.DictReader(io.StringIO("\n".join(lines)))
+    return tuple(ChecklistRow(int(r["row"]), r["label"], r["topic"], r["verdict"], r["kind"],
+                              r["finding"]) for r in reader)
+
+
+def format_checklist(rows=None):
+    """The checklist (default: all of it) as a Markdown table.
+
+    Examples
+    --------
+    >>> from relcourse import errata
+    >>> print(errata.format_checklist(errata.checklist()[4:5]))
+    | # | label | topic | verdict | finding |
+    |---|---|---|---|---|
+    | 5 | (11) | image of a point crossing the origin | FAIL (domain) | beta t_obs/(1 + beta) holds only after the crossing (t_obs >= 0); in general beta t_obs/(1 + beta sgn t_obs), as eq. (24) says |
+    """
+    rows = checklist() if rows is None else rows
+    out = ["| # | label | topic | verdict | finding |", "|---|---|---|---|---|"]
+    for r in rows:
+        verdict = f"{r.verdict} ({r.kind})" if r.kind else r.verdict
+        cells = [str(r.row), r.label, r.topic, verdict, r.finding]
+        out.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
+    return "\n".join(out)

@@ -1,12 +1,9 @@
-"""Tests of relcourse.errata: each printed formula of a FAIL row disagrees with the engine at
-the ERRATA.md example, the corrected form agrees, and the engine numbers agree with
-independent brute-force solutions (scipy brentq on the literal worldlines) and with the
-values quoted in ERRATA.md.
+"""Tests of relcourse.errata: each printed formula of a FAIL row of the checklist disagrees
+with the engine at the row's example, the corrected form agrees, and the engine numbers agree
+with independent brute-force solutions (scipy brentq on the literal worldlines).
 """
 
 import math
-import pathlib
-import re
 
 import numpy as np
 import pytest
@@ -15,9 +12,6 @@ from scipy.optimize import brentq
 
 import relcourse as rc
 from relcourse import errata
-
-ERRATA_MD = pathlib.Path(__file__).resolve().parents[2] / "shared" / "paper" / "ERRATA.md"
-
 
 # ---------------------------------------------------------------------------------------
 # Independent references (literal formulas, no relcourse code)
@@ -51,31 +45,34 @@ def inertial_xapp(beta, a, xp, t_obs):
     return inertial_emission_mp(beta, a, xp, t_obs)[1]
 
 
-def quoted_errata_numbers():
-    """{row: text of the Evidence column} from ERRATA.md (None if the file is absent)."""
-    if not ERRATA_MD.exists():
-        return None
-    out = {}
-    for line in ERRATA_MD.read_text().splitlines():
-        m = re.match(r"^\|\s*(\d+)\s*\|(.*)\|\s*$", line)
-        if m:
-            cols = [c.strip() for c in re.split(r"(?<!\\)\|", m.group(2))]
-            out[int(m.group(1))] = cols
-    return out
-
-
 # ---------------------------------------------------------------------------------------
 # The table itself
 # ---------------------------------------------------------------------------------------
 
 
-def test_fail_rows_are_those_of_errata_md():
-    rows = quoted_errata_numbers()
-    if rows is None:
-        pytest.skip(f"{ERRATA_MD} not present")
-    fail = sorted(r for r, cols in rows.items() if cols[2].startswith("FAIL"))
+def test_checklist_rows_and_fail_rows():
+    rows = errata.checklist()
+    assert [r.row for r in rows] == list(range(1, 67))
+    assert all(r.verdict in ("PASS", "FAIL") for r in rows)
+    fail = [r.row for r in rows if r.verdict == "FAIL"]
     assert fail == list(errata.FAIL_ROWS)
     assert len(fail) == 20
+    # every FAIL row says what kind of error it is; a PASS row at most carries a note
+    assert all(r.kind for r in rows if r.verdict == "FAIL")
+    assert {r.kind for r in rows if r.verdict == "PASS"} <= {"", "note"}
+    assert all(r.topic and r.finding for r in rows)
+
+
+def test_checklist_labels_match_the_comparisons(table):
+    rows = errata.checklist()
+    for row, c in table.items():
+        assert rows[row - 1].label == c.label
+
+
+def test_format_checklist_lists_every_row():
+    lines = errata.format_checklist().splitlines()
+    assert len(lines) == 2 + 66
+    assert lines[2 + 13].startswith("| 14 | (22) |") and "FAIL (domain)" in lines[2 + 13]
 
 
 @pytest.fixture(scope="module")
@@ -112,7 +109,7 @@ def test_format_table_lists_every_row(table):
 
 
 # ---------------------------------------------------------------------------------------
-# Engine values against independent brute force and against ERRATA.md's quoted numbers
+# Engine values against independent brute force
 # ---------------------------------------------------------------------------------------
 
 
@@ -185,7 +182,7 @@ def test_row27_and_row29_shapes(table):
     assert table[27].engine == pytest.approx(k_circle, rel=1e-5)
     assert table[27].engine == pytest.approx(0.25, rel=1e-6)
     assert table[27].printed == -0.25
-    # row 29: the apparent circle is not planar; ERRATA quotes 0.042 and the torsions
+    # row 29: the apparent circle is not planar; the check found 0.042 and the torsions
     # -0.12, -0.18, 0.05 in do Carmo's sign convention (opposite to relcourse's)
     assert round(table[29].engine, 3) == 0.042
     tau = table[29].extra["torsion"]
@@ -236,7 +233,7 @@ def test_row52_length_is_continuous_with_a_kink(table):
     assert round(table[52].extra["l_app"], 4) == 1.0718
     assert abs(length(s3 + 1e-9) - length(s3 - 1e-9)) < 1e-7
     assert table[52].engine == 0.0 and abs(table[52].extra["jump_raw"]) < 1e-9
-    assert round(table[52].extra["slope_left"], 2) == -6.29     # ERRATA: -6.29 -> -0.29
+    assert round(table[52].extra["slope_left"], 2) == -6.29     # the check: -6.29 -> -0.29
     assert round(table[52].extra["slope_right"], 2) == -0.29
 
 
@@ -355,7 +352,7 @@ def test_domain_errors():
 
 
 def test_sphere_image_curvature_against_eq27_and_eq49():
-    # eq. (27) (PASS, ERRATA row 22): K = (1 - b^2) / (r^2 (1 - b^2 sin^2 th sin^2 ph)^2)
+    # eq. (27) (PASS, checklist row 22): K = (1 - b^2) / (r^2 (1 - b^2 sin^2 th sin^2 ph)^2)
     rng = np.random.default_rng(27)
     for _ in range(5):
         b, r = rng.uniform(0.0, 0.95), rng.uniform(0.5, 3.0)
