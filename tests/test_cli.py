@@ -1,21 +1,18 @@
-"""The ``relcourse`` command: help, errors and exit codes, scenes, render, lab and book.
+"""The ``relcourse`` command: help, scenes, render and book.
 
-``relcourse assign`` has its own file (tests/test_assign.py). The book command is checked
+``relcourse assign`` has its own file (tests/test_assign.py), ``relcourse lab`` too
+(tests/test_cli_lab.py); the table of bad command lines is tests/test_cli_errors.py and
+streamed animations are tests/test_cli_animation.py. The book command is checked
 on small books built here (strict build passes; a broken reference or a page that would
 load a script from a CDN fails it), not on the whole course book, which the browser test
 and ``.ci/run`` build.
 """
 
-import json
-import os
 import re
 import shutil
-import signal
 import subprocess
 import sys
 import textwrap
-import time
-import urllib.request
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -23,7 +20,8 @@ import numpy as np
 import pytest
 
 from relcourse import scenes
-from relcourse.cli import _lab_command, _render_times, build_parser, main
+from relcourse.cli import build_parser, main
+from relcourse.cli.render import render_times
 
 ROOT = Path(__file__).resolve().parents[1]
 EXE = Path(sys.executable).with_name("relcourse")
@@ -54,28 +52,8 @@ def test_every_command_has_help(cmd, capsys):
 
 def test_no_command_is_a_usage_error(capsys):
     assert main([]) == 2
-    assert "usage: relcourse" in capsys.readouterr().err
-
-
-@pytest.mark.parametrize("argv, pattern", [
-    (["render", "no_such_scene", "--out", "x.png"], r"unknown name 'no_such_scene'"),
-    (["render", "fig05_sphere", "--out", "x.jpg"], r"must end in \.png, \.svg, \.gif or \.mp4"),
-    (["render", "fig05_sphere", "--out", "x.png", "--t-obs", "soon"], r"must be a number"),
-    (["render", "fig05_sphere", "--out", "x.png", "--t-obs", "nan"], r"finite number"),
-    (["render", "fig05_sphere", "--out", "x.png", "--view", "xray"], r"invalid choice"),
-    (["render", "fig05_sphere", "--out", "x.gif", "--t-obs", "1"], r"START STOP"),
-    (["render", "fig05_sphere", "--out", "x.gif", "--frames", "0"], r"positive integer"),
-    (["render", "fig05_sphere", "--out", "/no/such/dir/x.png"], r"does not exist"),
-    (["render", "fig05_sphere"], r"required: --out"),
-    (["assign"], r"required: --out"),
-    (["lab", "--port", "99999"], r"1-65535"),
-    (["frobnicate"], r"invalid choice"),
-])
-def test_bad_input_is_one_line_and_exit_2(argv, pattern, capsys):
-    assert main(argv) == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and err.startswith("relcourse"), err
-    assert re.search(pattern, err), err
+    assert err.count("\n") == 1 and "a command is required" in err
 
 
 def test_bad_physics_of_a_scene_is_exit_2(monkeypatch, capsys, tmp_path):
@@ -104,16 +82,16 @@ def test_scenes_lists_every_preset_once(capsys):
 
 
 # ------------------------------------------------------------------ render
-def test_render_times():
+def testrender_times():
     p = build_parser()
     scene = scenes.get("fig05_sphere")
     args = p.parse_args(["render", "fig05_sphere", "--out", "a.gif", "--t-obs", "-2", "4",
                          "--frames", "7"])
-    np.testing.assert_allclose(_render_times(args, scene, True), np.linspace(-2, 4, 7))
+    np.testing.assert_allclose(render_times(args, scene, True), np.linspace(-2, 4, 7))
     args = p.parse_args(["render", "fig05_sphere", "--out", "a.png"])
-    np.testing.assert_allclose(_render_times(args, scene, False), scene.t_obs)
+    np.testing.assert_allclose(render_times(args, scene, False), scene.t_obs)
     args = p.parse_args(["render", "fig05_sphere", "--out", "a.gif"])
-    t = _render_times(args, scene, True)
+    t = render_times(args, scene, True)
     assert t[0] == min(scene.t_obs) and t[-1] == max(scene.t_obs) and len(t) == 48
 
 
@@ -172,62 +150,6 @@ def test_render_mp4_without_ffmpeg_names_the_fix(tmp_path, monkeypatch, capsys):
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "pip install imageio-ffmpeg" in err and ".gif" in err
     assert not (tmp_path / "a.mp4").exists()
-
-
-# ------------------------------------------------------------------ lab
-def test_lab_command_line():
-    cmd = _lab_command(Path("/x/notebooks"), "00_welcome.ipynb", 8899, "127.0.0.1", False, "t")
-    assert cmd[:3] == [sys.executable, "-m", "jupyterlab"]
-    assert "--ServerApp.root_dir=/x/notebooks" in cmd and "--no-browser" in cmd
-    assert "--LabApp.default_url=/lab/tree/00_welcome.ipynb" in cmd
-    assert ("--allow-root" in cmd) == (os.geteuid() == 0)
-
-
-def test_lab_starts_jupyterlab_at_the_first_notebook(tmp_path):
-    nbdir = tmp_path / "notebooks"
-    nbdir.mkdir()
-    for name in ("01_second.ipynb", "00_first.ipynb", "TEMPLATE.ipynb"):
-        shutil.copy(ROOT / "notebooks" / "TEMPLATE.ipynb", nbdir / name)
-    env = dict(os.environ, JUPYTER_CONFIG_DIR=str(tmp_path / "cfg"),
-               JUPYTER_RUNTIME_DIR=str(tmp_path / "rt"), JUPYTER_DATA_DIR=str(tmp_path / "d"))
-    proc = subprocess.Popen([str(EXE), "lab", "--no-browser", "--notebooks", str(nbdir)],
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                            stdin=subprocess.DEVNULL, env=env, start_new_session=True)
-    try:
-        url = None
-        deadline = time.time() + 60
-        while time.time() < deadline and url is None:
-            line = proc.stdout.readline()
-            m = re.search(r"relcourse lab: (http://127\.0\.0\.1:\d+/lab/tree/\S+)", line)
-            url = m.group(1) if m else None
-        assert url and "/lab/tree/00_first.ipynb?token=" in url, url
-        base, token = url.split("/lab/")[0], url.split("token=")[1]
-        body = None
-        while time.time() < deadline:
-            try:
-                with urllib.request.urlopen(url, timeout=5) as resp:
-                    body = resp.read().decode()
-                break
-            except OSError:
-                time.sleep(0.5)
-        assert body is not None and "JupyterLab" in body
-        api = f"{base}/api/contents?token={token}"
-        with urllib.request.urlopen(api, timeout=5) as resp:
-            names = {c["name"] for c in json.load(resp)["content"]}
-        assert names == {"00_first.ipynb", "01_second.ipynb", "TEMPLATE.ipynb"}
-    finally:
-        os.killpg(proc.pid, signal.SIGTERM)
-        try:
-            proc.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.wait()
-        proc.stdout.close()
-
-
-def test_lab_without_notebooks_is_an_error(tmp_path, capsys):
-    assert main(["lab", "--notebooks", str(tmp_path)]) == 1
-    assert "no course notebooks" in capsys.readouterr().err
 
 
 # ------------------------------------------------------------------ book
