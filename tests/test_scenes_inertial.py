@@ -19,6 +19,75 @@ FAST_NE = [0.45, -0.45, 0.9 / np.sqrt(2)]
 def test_the_module_registers_the_inertial_scenes():
     assert inertial.__all__ == []
     assert len(INERTIAL) >= 25
+    assert sorted(row.name for row in inertial._PRESETS) == sorted(INERTIAL)
+
+
+# ----------------------------------------------------------------- the table
+@pytest.mark.parametrize("row", inertial._PRESETS, ids=lambda r: r.name)
+def test_each_row_is_read_into_its_scene(row):
+    s = scenes.get(row.name)
+    assert (s.figure, s.title, s.view, s.note) == (row.figure, row.title, row.view, row.note)
+    assert s.t_obs == tuple(float(t) for t in row.t_obs)
+    assert isinstance(s.motion, rc.Inertial)
+    assert np.array_equal(s.motion.beta, np.asarray(row.beta, dtype=float))
+    assert np.array_equal(s.motion.a, np.asarray(row.a, dtype=float))
+    # the body: the factory of the shapes module called directly with the row's arguments
+    kind, kwargs, name = row.body
+    mesh = s.mesh()
+    if kind == "graph_surface":
+        f = {"z = sin x": lambda x, y: np.sin(x),
+             "z = x^2 + y^2": lambda x, y: x**2 + y**2}[kwargs["surface"]]
+        ref = shapes.graph_surface(f, **{k: v for k, v in kwargs.items() if k != "surface"})
+    elif kind == "point":
+        ref = shapes.Mesh([kwargs.get("xp", (0.0, 0.0, 0.0))], name="point")
+    elif kind == "example_mesh":
+        from relcourse.mesh_files import example_mesh
+
+        ref = example_mesh(kwargs["name"])
+    else:
+        ref = getattr(shapes, kind)(**kwargs)
+    assert np.array_equal(mesh.vertices, ref.vertices)
+    assert np.array_equal(mesh.faces, ref.faces) and np.array_equal(mesh.edges, ref.edges)
+    assert mesh.grid_shape == ref.grid_shape
+    assert mesh.name == (name if name is not None else ref.name)
+    # a camera row aims at the apparent reference point (checked in detail below)
+    if row.camera is not None:
+        assert s.extra["camera_up"] == row.camera[0] and s.extra["fov_deg"] == row.camera[1]
+        assert s.extra["projection"] == "pinhole"
+        assert len(s.extra["camera_direction"]) == len(s.t_obs)
+
+
+_NUM = r"-?\d+(?:\.\d+)?"
+
+
+@pytest.mark.parametrize("name", INERTIAL)
+def test_titles_agree_with_the_parameters(name):
+    # The one-line titles state numbers in words; they must be the scene's numbers.
+    s = scenes.get(name)
+    title = s.title
+    m = re.search(rf"beta = ({_NUM}) along ([xyz])", title)
+    if m:
+        beta = np.zeros(3)
+        beta["xyz".index(m.group(2))] = float(m.group(1))
+        assert np.allclose(s.motion.beta, beta, rtol=0, atol=1e-15), title
+    m = re.search(rf"\ba = \(({_NUM}), ({_NUM}), ({_NUM})\)", title)
+    if m:
+        assert np.allclose(s.motion.a, [float(g) for g in m.groups()], atol=1e-15), title
+    elif re.search(r"\ba = 0\b", title):
+        assert np.all(s.motion.a == 0), title
+    m = re.search(rf"[Ss]phere r = ({_NUM})", title)
+    if m:
+        r = np.linalg.norm(s.mesh().vertices, axis=1)
+        assert np.allclose(r, float(m.group(1))), title
+    m = re.search(rf"t_obs = ((?:{_NUM}, )+{_NUM})$", title)
+    if m:
+        assert s.t_obs == tuple(float(t) for t in m.group(1).split(", ")), title
+    m = re.search(rf"moving down \(-z\) at ({_NUM})|speed ({_NUM})", title)
+    if m:
+        speed = float(m.group(1) or m.group(2))
+        assert np.linalg.norm(s.motion.beta) == pytest.approx(speed, abs=1e-12), title
+        if "down" in title:
+            assert s.motion.beta[2] < 0, title
 
 
 @pytest.mark.parametrize("name", INERTIAL)

@@ -11,26 +11,116 @@ Extended Objects in Special Relativity*). Presets are looked up by name:
 >>> s.t_obs
 (1.0,)
 
+Scenes are immutable values: their fields cannot be reassigned, ``t_obs`` is a tuple of
+floats and ``extra`` a read-only mapping of tuples, copied from what the caller passed
+(changing the caller's list or array later does not change the scene).
+
 Where the paper's parameters contradict its own text or the physics, the scene's
-``note`` says what is used and why (see ``shared/paper/ERRATA.md``).
+``note`` says what is used and why (the book's errata page lists the paper's errors).
 """
 
-__all__ = ["Scene", "get", "names", "register", "summary"]
+__all__ = ["FrozenMapping", "Scene", "close_matches", "get", "names", "register", "summary"]
 
+import difflib
+import math
+import numbers
+import re
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
+from ..motion import Motion
+
 _REGISTRY: dict[str, "Scene"] = {}
+VIEWS = ("shape", "camera", "doppler", "lightcone", "minkowski", "curve")
+
+
+class FrozenMapping(Mapping):
+    """A read-only mapping (the ``extra`` of a scene); values are frozen copies.
+
+    Examples
+    --------
+    >>> m = FrozenMapping({"betas": [0.1, 0.5]})
+    >>> m["betas"]
+    (0.1, 0.5)
+    >>> try:
+    ...     m["betas"] = (0.2,)
+    ... except TypeError as err:
+    ...     print("read-only")
+    read-only
+    """
+
+    __slots__ = ("_data",)
+
+    def __init__(self, data=()):
+        object.__setattr__(self, "_data", {str(k): _freeze(v) for k, v in dict(data).items()})
+
+    def __getitem__(self, key):
+        return self._data[key]
+
+    def __iter__(self):
+        return iter(self._data)
+
+    def __len__(self):
+        return len(self._data)
+
+    def __setattr__(self, name, value):
+        raise AttributeError("FrozenMapping is read-only")
+
+    def __hash__(self):
+        return hash(tuple(sorted(self._data.items())))
+
+    def __repr__(self):
+        return f"FrozenMapping({self._data!r})"
+
+    def __reduce__(self):
+        return (FrozenMapping, (self._data,))
+
+
+def _freeze(value):
+    """A read-only copy: mappings -> FrozenMapping, sequences and arrays -> tuples."""
+    if isinstance(value, FrozenMapping):
+        return value
+    if isinstance(value, Mapping):
+        return FrozenMapping(value)
+    if isinstance(value, np.ndarray):
+        return _freeze(value.tolist()) if value.ndim else value.item()
+    if isinstance(value, list | tuple):
+        return tuple(_freeze(v) for v in value)
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, set | frozenset):
+        return frozenset(_freeze(v) for v in value)
+    return value
+
+
+def _times(t_obs):
+    try:
+        values = tuple(t_obs)
+    except TypeError:
+        values = (t_obs,)
+    out = []
+    for t in values:
+        if isinstance(t, bool | np.bool_) or not isinstance(t, numbers.Real):
+            raise ValueError(f"t_obs: must be real numbers; got {t!r}")
+        if not math.isfinite(float(t)):
+            raise ValueError(f"t_obs: must be finite; got {t!r}")
+        out.append(float(t))
+    if not out:
+        raise ValueError("t_obs: a scene needs at least one observation time")
+    return tuple(out)
 
 
 @dataclass(frozen=True)
 class Scene:
-    """One scenario of the paper.
+    """One scenario of the paper (an immutable value).
 
     Attributes
     ----------
     name : str
-        Registry key, e.g. ``"fig05_sphere"``.
+        Registry key, e.g. ``"fig05_sphere"`` (no spaces).
     figure : str
         The paper's figure (or equation) it reproduces, e.g. ``"fig. 5"``.
     title : str
@@ -39,14 +129,31 @@ class Scene:
     body : callable
         ``body() -> Mesh`` builds the body's mesh in its rest frame (proper offsets).
     t_obs : tuple of float
-        The observation times the figure shows.
+        The observation times the figure shows (finite; any sequence is copied).
     view : str
         Suggested view: ``"shape"``, ``"camera"``, ``"doppler"``, ``"lightcone"``,
         ``"minkowski"`` or ``"curve"``.
     note : str
         What differs from the paper's printed text, and why.
-    extra : dict
-        Anything else the figure needs (source wavelength, camera direction, ...).
+    extra : FrozenMapping
+        Anything else the figure needs (source wavelength, camera direction, ...), as a
+        read-only copy (lists and arrays become tuples).
+
+    Raises
+    ------
+    ValueError
+        A field of the wrong type, an empty or non-finite ``t_obs``, an unknown ``view``.
+
+    Examples
+    --------
+    >>> import numpy as np, relcourse as rc
+    >>> from relcourse import shapes
+    >>> times = np.array([0.0, 1.0])
+    >>> s = Scene(name="demo", figure="-", title="A demo", motion=rc.Inertial([0.5, 0, 0]),
+    ...           body=shapes.sphere, t_obs=times, extra={"up": np.array([0.0, 0, 1])})
+    >>> times[0] = 99.0                        # the scene keeps its own copy
+    >>> s.t_obs, s.extra["up"]
+    ((0.0, 1.0), (0.0, 0.0, 1.0))
     """
 
     name: str
@@ -57,7 +164,25 @@ class Scene:
     t_obs: tuple = (0.0,)
     view: str = "shape"
     note: str = ""
-    extra: dict = field(default_factory=dict)
+    extra: Mapping = field(default_factory=FrozenMapping)
+
+    def __post_init__(self):
+        for key in ("name", "figure", "title", "note"):
+            if not isinstance(getattr(self, key), str):
+                raise ValueError(f"{key}: must be a str; got {type(getattr(self, key)).__name__}")
+        if not self.name or any(c.isspace() for c in self.name):
+            raise ValueError(f"name: must be a non-empty name without spaces; got {self.name!r}")
+        if not isinstance(self.motion, Motion):
+            raise ValueError(f"motion: must be a relcourse Motion; got "
+                             f"{type(self.motion).__name__}")
+        if not callable(self.body):
+            raise ValueError("body: must be a callable returning the body's Mesh")
+        if self.view not in VIEWS:
+            raise ValueError(f"view: must be one of {VIEWS}; got {self.view!r}")
+        if not isinstance(self.extra, Mapping):
+            raise ValueError(f"extra: must be a mapping; got {type(self.extra).__name__}")
+        object.__setattr__(self, "t_obs", _times(self.t_obs))
+        object.__setattr__(self, "extra", FrozenMapping(self.extra))
 
     def mesh(self):
         """The body's rest-frame mesh (a new object on every call)."""
@@ -66,6 +191,8 @@ class Scene:
 
 def register(scene):
     """Add a scene to the registry (names must be unique); returns it."""
+    if not isinstance(scene, Scene):
+        raise ValueError(f"scene: must be a Scene; got {type(scene).__name__}")
     if scene.name in _REGISTRY:
         raise ValueError(f"scene name {scene.name!r} is already registered")
     _REGISTRY[scene.name] = scene
@@ -84,14 +211,43 @@ def names():
     return sorted(_REGISTRY)
 
 
+def close_matches(name, n=3):
+    """Up to ``n`` preset names close to ``name`` (for "did you mean ...?").
+
+    Numbers in ``name`` are read as two digits (``fig5`` as ``fig05``); a name equal to
+    that comes first, then names that contain ``name``, then those difflib finds similar.
+
+    Examples
+    --------
+    >>> from relcourse import scenes
+    >>> scenes.close_matches("fig5_sphere")
+    ['fig05_sphere', 'fig35_sphere', 'fig07_sphere']
+    >>> scenes.close_matches("cow")
+    ['fig_exotic_cow']
+    >>> scenes.close_matches("zzz")
+    []
+    """
+    _load()
+    known = sorted(_REGISTRY)
+    key = str(name).lower()
+    padded = re.sub(r"\d+", lambda m: m.group().zfill(2), key)
+    hits = [k for k in known if k == padded]
+    hits += [k for k in known if key and (key in k.lower() or padded in k.lower())]
+    for q in (padded, key):
+        hits += difflib.get_close_matches(q, known, n=n, cutoff=0.6)
+    return list(dict.fromkeys(hits))[:n]
+
+
 def get(name):
-    """The preset called ``name``; a ValueError lists the known names otherwise."""
+    """The preset called ``name``; a ValueError names close matches otherwise."""
     _load()
     try:
         return _REGISTRY[name]
-    except KeyError:
+    except (KeyError, TypeError):
+        close = close_matches(name)
+        hint = f"; close matches: {', '.join(close)}" if close else ""
         raise ValueError(
-            f"scene: unknown name {name!r}; known scenes: {', '.join(sorted(_REGISTRY))}"
+            f"scene: unknown name {name!r}{hint} (scenes.names() lists all {len(_REGISTRY)})"
         ) from None
 
 
