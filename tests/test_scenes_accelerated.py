@@ -1,7 +1,7 @@
 """Tests of relcourse.scenes.accelerated: the paper's section-3 presets.
 
 Parameters are checked against the paper's text (figs. 22-36, the cones figure), the
-physics against the corrected equations of the paper (relcourse.errata, the book's errata page).
+physics against the paper's corrected equations (relcourse.errata, the book's errata page).
 """
 
 import math
