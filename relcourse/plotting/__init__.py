@@ -9,6 +9,7 @@ __all__ = [
     "camera_view",
     "doppler_colors",
     "doppler_map",
+    "iter_frames",
     "lightcone_diagram",
     "minkowski_diagram",
     "notebook_setup",
@@ -19,7 +20,7 @@ __all__ = [
     "wavelength_curve",
 ]
 
-from .animation import animate, render_frames, snapshot_drawer
+from .animation import animate, iter_frames, render_frames, snapshot_drawer
 from .camera import camera_image, camera_view
 from .curves import apparent_length_curve, apparent_speed_curve, wavelength_curve
 from .doppler_map import doppler_colors, doppler_map
