@@ -238,3 +238,68 @@ def test_real_student_version_runs(path, tmp_path):
     assert err is None or idx > first, (
         f"{path.name}: cell {idx}, before the first answer, failed: {err}")
     assert err is None, f"{path.name}: cell {idx} fails once the answers are blank: {err}"
+
+
+# ------------------------------------------------------------------ failures write nothing
+@pytest.mark.parametrize("bad, why", [
+    ("not json {", r"NotJSONError: Notebook does not appear to be JSON"),
+    ("[1, 2]", r"not a valid notebook \(AttributeError"),
+    ('{"nbformat": 4, "nbformat_minor": 5, "metadata": {}}', r"missing an expected key: cells"),
+    ('{"nbformat": 4, "nbformat_minor": 5, "metadata": {}, "cells": [{"cell_type": "markdown",'
+     ' "metadata": {}, "source": 5}]}', r"ValidationError"),
+    (b"\xff\xfe garbage", r"UnicodeDecodeError"),
+])
+def test_a_malformed_notebook_is_exit_1_and_nothing_is_written(bad, why, tmp_path, capsys):
+    src = tmp_path / "notebooks"
+    src.mkdir()
+    nbformat.write(_synthetic(), src / "01_good.ipynb")
+    (src / "02_bad.ipynb").write_bytes(bad if isinstance(bad, bytes) else bad.encode())
+    out = tmp_path / "student"
+    assert main(["assign", "--out", str(out), "--notebooks", str(src)]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err, err
+    assert err.startswith("relcourse assign: error: 02_bad.ipynb: not a valid notebook (")
+    assert re.search(why, err) and err.rstrip().endswith("nothing was written"), err
+    assert not out.exists()                      # not even the folder
+
+
+def test_a_failure_leaves_earlier_student_versions_as_they_were(tmp_path, capsys):
+    src = tmp_path / "notebooks"
+    src.mkdir()
+    nbformat.write(_synthetic(), src / "01_a.ipynb")
+    nbformat.write(_synthetic(), src / "02_b.ipynb")
+    out = tmp_path / "student"
+    assert main(["assign", "--out", str(out), "--notebooks", str(src)]) == 0
+    before = _digest(out)
+    broken = _synthetic()
+    del broken.cells[11]                         # t-ex2's solution-end: unterminated
+    nbformat.write(broken, src / "02_b.ipynb")
+    (src / "01_a.ipynb").write_text((src / "01_a.ipynb").read_text().replace("half", "HALF"))
+    assert main(["assign", "--out", str(out), "--notebooks", str(src), "--force"]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "02_b.ipynb: solution-start 't-ex2' has no matching" in err
+    assert _digest(out) == before                # 01_a.ipynb was not rewritten either
+
+
+def test_a_write_error_half_way_leaves_no_partial_output(tmp_path, monkeypatch, capsys):
+    src = tmp_path / "notebooks"
+    src.mkdir()
+    for name in ("01_a.ipynb", "02_b.ipynb", "03_c.ipynb"):
+        nbformat.write(_synthetic(), src / name)
+    calls = []
+    real = nbformat.write
+
+    def write_then_fail(nb, fp, *a, **kw):
+        calls.append(fp)
+        if len(calls) == 2:
+            Path(fp).write_text('{"half": ')
+            raise OSError(28, "No space left on device", str(fp))
+        return real(nb, fp, *a, **kw)
+
+    monkeypatch.setattr(nbformat, "write", write_then_fail)
+    out = tmp_path / "new" / "student"
+    assert main(["assign", "--out", str(out), "--notebooks", str(src)]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "02_b.ipynb: No space left on device" in err, err
+    assert not (tmp_path / "new").exists()       # the folders it created are gone again
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["notebooks"]

@@ -253,3 +253,19 @@ def test_book_extension_helpers():
     assert doc[6:8] == [">>> 1 | 2", "3"]
     assert doc[9] == r"Then \|v0\| again::" and doc[11] == "    |raw|"
     assert ext.plotly_js_source().name == "plotly.min.js"
+
+
+def test_python_dash_m_is_the_same_command():
+    res = subprocess.run([sys.executable, "-m", "relcourse.cli", "scenes"], capture_output=True,
+                         text=True, timeout=120)
+    assert res.returncode == 0 and res.stdout.split()[0] == "camera_concluding"
+
+
+def test_help_imports_no_heavy_module():
+    code = ("import sys, json; from relcourse.cli import build_parser; build_parser(); "
+            "print(json.dumps(sorted(sys.modules)))")
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=120, check=True)
+    loaded = {m.split(".")[0] for m in __import__("json").loads(res.stdout)}
+    assert not loaded & {"matplotlib", "plotly", "nbformat", "jupyterlab", "psutil", "PIL",
+                         "sympy", "trimesh"}

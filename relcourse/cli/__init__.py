@@ -15,11 +15,10 @@ missing, the port is in use) and 2 for a bad command line (unknown scene, a valu
 its range, a missing argument). An unexpected internal error is reported the same way
 (exit 1, with a request to report it); ``RELCOURSE_DEBUG=1`` shows its traceback instead.
 
-One module per command (:mod:`~relcourse.cli.lab`, :mod:`~relcourse.cli.book`,
-:mod:`~relcourse.cli.render`, :mod:`~relcourse.cli.scenes`, :mod:`~relcourse.cli.assign`),
-all checking their arguments with the types of ``relcourse.cli._args`` (ranges, output
-paths, atomic writes); ``relcourse.cli._process`` runs JupyterLab and the book build in
-process groups of their own and stops them as a whole.
+One module per command (``relcourse.cli.lab``, ``.book``, ``.render``, ``.scenes``,
+``.assign``), all checking their arguments with the types of ``relcourse.cli._args``
+(ranges, output paths, atomic writes); ``relcourse.cli._process`` runs JupyterLab and the
+book build in process groups of their own and stops them as a whole.
 
 This package is the top layer (it may import every other one); it imports the heavy ones
 (plotting, nbformat, JupyterLab) only inside the command that needs them, so

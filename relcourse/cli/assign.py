@@ -272,7 +272,7 @@ def run(args):
             code=2,
         )
     converted = [(path, *_read_student(path)) for path in nbs]    # before writing anything
-    existed = target.exists()
+    created = [p for p in (target, *target.parents) if not p.exists()]
     try:
         target.mkdir(parents=True, exist_ok=True)
     except OSError as err:
@@ -282,11 +282,11 @@ def run(args):
             for tmp, (_, student, _) in zip(temps, converted, strict=True):
                 nbformat.write(student, tmp)
     except BaseException:
-        if not existed:
+        for folder in created:                    # the folders made here, deepest first
             try:
-                target.rmdir()                    # only if still empty
+                folder.rmdir()                    # only if (still) empty
             except OSError:
-                pass
+                break
         raise
     total = {"solutions": 0, "answers": 0}
     for path, _, counts in converted:

@@ -46,7 +46,7 @@ def add_parser(sub):
     render.add_argument("scene", help="a preset name, e.g. fig05_sphere")
     render.add_argument(
         "--t-obs", type=T_OBS, nargs="+", metavar="T", default=None,
-        help=f"observation times (s), {T_OBS.describe()}: one panel each (at most "
+        help=f"observation times, each {T_OBS.describe()}: one panel each (at most "
         f"{LIMITS['panels']}); for .gif/.mp4 START STOP (with --frames) or a list of frame "
         "times (default: the scene's)")
     render.add_argument("--view", choices=VIEWS, default=None,
@@ -58,7 +58,7 @@ def add_parser(sub):
                         help="coordinate plane of the shape view (default xy)")
     render.add_argument("--no-measured", action="store_true",
                         help="shape view: leave out the faint measured (contracted) shape")
-    render.add_argument("--frames", type=FRAMES, default=None,
+    render.add_argument("--frames", type=FRAMES, default=None, metavar="N",
                         help=f"animations only: frames from START to STOP, {FRAMES.describe()} "
                         f"(default {DEFAULT_FRAMES})")
     render.add_argument("--fps", type=FPS, default=12.0,
