@@ -85,6 +85,8 @@ CASES = [
     ([*R, "--out", "{tmp}/no/such/x.png"], 2, r"folder '.*/no/such' does not exist"),
     ([*R, "--out", "{tmp}/" + LONG], 2, r"304 bytes long; this file system allows at most 255"),
     ([*R, "--out", ""], 2, r"argument --out: must not be empty"),
+    ([*R, "--out", "{tmp}/a\x00b.png"], 2, r"argument --out: cannot use .*embedded null"),
+    (["assign", "--out", "{tmp}/s\x00t"], 2, r"argument --out: cannot use .*embedded null"),
     ([*R, "--out", "{tmp}/" + "d" * 300 + "/x.png"], 2, r"bytes long; this file system"),
     # ------------------------------------------------------------------ render: numbers
     ([*R, *PNG, "--t-obs", "soon"], 2, r"--t-obs: must be a number from -1e6 to 1e6 \(s\); "

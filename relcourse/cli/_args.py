@@ -252,9 +252,9 @@ def _check_path(text, want_dir):
             raise argparse.ArgumentTypeError(f"{str(base)!r} is a file, not a folder")
         elif not want_dir and len(missing) > 1:
             raise argparse.ArgumentTypeError(f"folder {str(path.parent)!r} does not exist")
-    except OSError as err:
+    except (OSError, ValueError) as err:       # ValueError: an embedded NUL character
         raise argparse.ArgumentTypeError(
-            f"cannot use {str(text)!r}: {err.strerror or err}") from None
+            f"cannot use {str(text)!r}: {getattr(err, 'strerror', None) or err}") from None
     return path
 
 
