@@ -164,9 +164,11 @@ def _start_kernel(lab_, url):
         time.sleep(0.2)
     client = BlockingKernelClient(connection_file=str(connection))
     client.load_connection_file()
-    client.start_channels()
+    # No heartbeat channel: under load a kernel may miss its 1 s heartbeat deadline, and
+    # the client would call it dead; wait for its kernel_info reply instead.
+    client.start_channels(hb=False)
     try:
-        client.wait_for_ready(timeout=90)
+        client.wait_for_ready(timeout=150)
     finally:
         client.stop_channels()
     kernels = [p for p in lab_.remember() if any(kid in part for part in _cmdline(p))]
