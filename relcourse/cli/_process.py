@@ -110,6 +110,12 @@ class ChildGroup:
         except OSError as err:
             self._restore()
             raise CLIError(f"cannot start {self.cmd[0]}: {err.strerror or err}", code=1) from None
+        if self.signal is not None:     # a signal arrived while the child was being started
+            try:
+                self.stop()
+            finally:
+                self._restore()
+            raise StopRequested(self.signal)
         return self
 
     def __exit__(self, *exc):
@@ -125,6 +131,9 @@ class ChildGroup:
         self._old = {}
 
     def _on_signal(self, signum, frame):
+        if self.proc is None:   # still in Popen: never raise there; __enter__ acts on it
+            self.signal = self.signal or signum
+            return
         first = self.signal is None and not self._stopping
         self.signal = self.signal or signum
         if self.proc is not None and self.proc.poll() is None:

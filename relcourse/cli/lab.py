@@ -49,8 +49,9 @@ def add_parser(sub):
         description="Start JupyterLab on the course notebooks, opened at the first one, and "
         "print its URL (with a fresh token) once it answers. Ctrl-C (or SIGTERM) stops the "
         "server and its kernels, without a confirmation question. Passes --allow-root when "
-        "run as root. Exit codes: 0 stopped by you, 1 the server could not start (e.g. the "
-        "port is in use) or stopped by itself, 2 bad command line.",
+        "run as root. Exit codes: 0 stopped (Ctrl-C, SIGTERM, or File > Shut Down in "
+        "JupyterLab), 1 the server could not start (e.g. the port is in use) or failed, 2 "
+        "bad command line.",
     )
     lab.add_argument("--port", type=Integer(1, 65535), default=None,
                      help="port to listen on, 1-65535 (default: 8888, or the next free one)")
