@@ -1,0 +1,678 @@
+r"""Intersections: where each pixel's past light ray first meets a moving body.
+
+The ray of a pixel is :math:`t(s) = t_{obs} - s`, :math:`\mathbf x(s) = \mathbf c + s\hat{\mathbf d}`
+(:mod:`relcourse.render.camera_rays`). The first body point it meets (smallest
+:math:`s`, i.e. the latest emission time) is what the pixel shows; with several bodies
+the latest emission time over all of them wins.
+
+**Inertial bodies** (:class:`relcourse.Inertial`). In the body's rest frame the body is
+static and the ray is the straight line :math:`\mathbf x'(\sigma) = \mathbf o' + \sigma\hat{\mathbf e}'`
+(:func:`~relcourse.render.camera_rays.rest_frame_rays`), :math:`\sigma = s\,|\mathbf e'|`.
+An embree BVH (through ``embreex``, the ray engine of ``trimesh.ray.ray_pyembree``) finds
+the first triangle hit in float32; each hit is then recomputed in float64 against that
+triangle (Moller-Trumbore), so :math:`\mathbf x'` is exact to rounding; should the
+float64 test put the point outside the triangle (a ray through an edge), the triangles
+sharing a vertex with it are tested too. Rays start at the body's bounding sphere (so
+embree's float32 sees coordinates of the body's size, not of the distance), both faces
+of a triangle count, and a camera inside a body sees its inner side.
+
+**Born-rigid bodies** (:class:`relcourse.BornRigid`). The body is static in its Rindler
+coordinates: a point of proper offset (l, y, z) has :math:`\rho = 1/\alpha + l`
+(distance from the horizon), with :math:`\rho^2 = (x - x_P)^2 - (t - t_P)^2` about the
+pivot :math:`(t_P, x_P)`. Along the ray, with :math:`\Delta x = x - x_{0,x}`,
+
+.. math:: (\alpha\rho)^2 = u(s)\,v(s), \qquad
+          u = \alpha(\Delta x - t) + \gamma_0(1 - v_0), \qquad
+          v = \alpha(\Delta x + t) + \gamma_0(1 + v_0),
+
+both affine in s; the ray is in the body's wedge where u > 0 and v > 0. v decreases
+along the past ray: if :math:`v(0) \le 0` the ray is behind the visibility horizon and
+meets nothing. In the coordinates :math:`(l, y, z)` the ray is a curve: an arc of a
+circle centred on the horizon :math:`\rho = 0`. It becomes a straight line under the
+*lifting*
+
+.. math:: \Lambda(l, y, z) = \Big(y - y_c,\; z - z_c,\; \tilde h\Big), \qquad
+          \tilde h = g + \alpha' g^2 + \alpha'|\mathbf q|^2, \quad g = l - l_{ref},\quad
+          \alpha' = \frac{\alpha}{2(1 + \alpha l_{ref})}
+
+(:math:`\tilde h = (\rho^2 - \rho_{ref}^2 + |\mathbf q|^2)/(2\rho_{ref})`, an affine
+function of :math:`|\mathbf p|^2` with :math:`\mathbf p = (\rho, \mathbf q)`;
+:math:`\mathbf q = (y - y_c, z - z_c)`, :math:`(l_{ref}, y_c, z_c)` the body's centre):
+along the ray :math:`\mathbf q(s) = \mathbf q_0 + s\,\mathbf d_{yz}` and, because
+:math:`d_x^2 - 1 + |\mathbf d_{yz}|^2 = 0`,
+
+.. math:: \tilde h(s) = \frac{2\gamma_0(\Delta x - v_0 t) - 2 l_{ref}
+          + \alpha(\Delta x^2 - t^2 - l_{ref}^2 + |\mathbf q|^2)}{2(1 + \alpha l_{ref})}
+          = \tilde h_0 + \tilde h_1 s
+
+is affine in s. A flat triangle T lifts to a curved patch; by convexity of
+:math:`|\mathbf p|^2` the patch lies below the flat triangle through the lifted vertices by
+:math:`\alpha'\sum_i\lambda_i|\mathbf p_i - \mathbf p|^2 \le \alpha' D_T^2/3` (barycentric
+:math:`\lambda_i`, :math:`D_T` the longest edge; Jung's bound). So each patch lies in a
+thin *prism* :math:`P_T` (the flat lifted triangle swept down by that bound, plus a float32
+margin), and the embree BVH over the prisms' faces finds every candidate:
+
+1. Cast the straight lifted ray from where it enters the prisms' bounding box; the first
+   face hit belongs to a prism :math:`P_T`. Candidates: every triangle whose prism's
+   bounding box (inflated by a margin :math:`\mu`) overlaps that of :math:`P_T`
+   (precomputed per body).
+2. Solve each candidate exactly (below); keep the smallest valid root :math:`s_*`.
+3. If :math:`s_*` is before the ray leaves :math:`P_T`'s inflated box, it is the first
+   hit; otherwise cast again from that exit point and repeat.
+
+No hit is missed: the true first hit lies on some patch, inside its prism; the ray
+reaches it only after entering that prism, and every prism entered between the first
+face hit and the exit from :math:`P_T`'s box overlaps that box, so it was a candidate.
+Rays starting inside the prisms' box get the prisms whose boxes contain the start as
+candidates too. The remaining assumption is embree's own: no face crossing is missed in
+float32 farther than about 1e-7 of the body's size from an edge, the same as for an
+inertial body (the margins :math:`\mu` are 64 times that).
+
+**The exact root on a triangle.** On the triangle's plane
+:math:`n_g g + \mathbf n_q\cdot\mathbf q = \mathbf n\cdot\mathbf P_0` the ray's points
+satisfy :math:`n_g g + \beta_1 s = \beta_0` (:math:`\beta_1 = \mathbf n_q\cdot\mathbf d_{yz}`)
+and the lifting :math:`g + \alpha' g^2 + \alpha'|\mathbf q(s)|^2 = \tilde h_0 + \tilde h_1 s`.
+On the line :math:`(s, g) = (s_c, g_c) + \tau(n_g, -\beta_1)` the second condition is a
+quadratic :math:`a\tau^2 + b\tau + c = 0`, solved without cancellation; a root counts if
+:math:`s \ge \max(0, s_u)` (in the wedge, u > 0), :math:`v(s) > 0`,
+:math:`1 + \alpha(l_{ref} + g) > 0` (not the mirror root :math:`\rho < 0` that squaring
+brings in) and the point lies inside the triangle. As :math:`\alpha\to 0` the quadratic
+becomes linear and the prisms flat: the inertial ray cast.
+"""
+
+__all__ = ["Body", "Hits", "doppler_at", "trace"]
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..born_rigid import BornRigid
+from ..motion import Inertial
+from .camera_rays import rest_frame_rays
+from .spectra import Reflectance, _check_emission
+from .textures import ImageTexture, solid
+
+_TOL = 1e-12          # barycentric tolerance of the float64 inside-triangle tests
+_CHUNK = 1 << 18      # rays per batch (memory stays bounded at any image size)
+
+
+def _embree():
+    from embreex import rtcore_scene
+    from embreex.mesh_construction import TriangleMesh
+
+    return rtcore_scene, TriangleMesh
+
+
+def _mesh_arrays(mesh):
+    """(vertices (N, 3) float64, faces (F, 3) int, uv or None) of a mesh-like object."""
+    uv = None
+    if isinstance(mesh, tuple) and len(mesh) == 2:
+        V, F = mesh
+    else:
+        V = getattr(mesh, "vertices", None)
+        F = getattr(mesh, "faces", None)
+        vis = getattr(mesh, "visual", None)
+        uv = getattr(vis, "uv", None) if vis is not None else None
+        if V is None or F is None:
+            raise TypeError(
+                "mesh: must be a relcourse Mesh, a trimesh.Trimesh or (vertices, faces); "
+                f"got {type(mesh).__name__}")
+    V = np.asarray(V, dtype=float)
+    F = np.asarray(F)
+    if V.ndim != 2 or V.shape[1] != 3 or not len(V):
+        raise ValueError(f"mesh: vertices must have shape (N, 3), N >= 1; got {V.shape}")
+    if not np.isfinite(V).all():
+        raise ValueError("mesh: vertices must be finite")
+    if F.ndim != 2 or F.shape[1] != 3 or not len(F):
+        raise ValueError(
+            f"mesh: a body needs triangles (faces of shape (F, 3), F >= 1); got {F.shape}")
+    if not np.issubdtype(F.dtype, np.integer) or F.min() < 0 or F.max() >= len(V):
+        raise ValueError(f"mesh: face indices must be integers in [0, {len(V) - 1}]")
+    if uv is not None:
+        uv = np.asarray(uv, dtype=float)
+        if uv.shape != (len(V), 2):
+            uv = None
+    return V, F.astype(np.intp), uv
+
+
+def _face_normals(V, F):
+    n = np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
+    norm = np.linalg.norm(n, axis=1)
+    ok = norm > 0
+    n[ok] /= norm[ok, None]
+    return n, ok
+
+
+def _csr(rows, cols, n):
+    """Sorted unique (rows, cols) pairs as a CSR (indptr (n+1,), indices)."""
+    key = np.unique(rows.astype(np.int64) * n + cols)
+    r, c = key // n, key % n
+    indptr = np.concatenate([[0], np.cumsum(np.bincount(r, minlength=n))])
+    return indptr, c.astype(np.intp)
+
+
+def _vertex_neighbours(F, n_vertices):
+    """Faces sharing a vertex with each face (itself included), as CSR."""
+    nf = len(F)
+    vf_v = F.ravel()
+    vf_f = np.repeat(np.arange(nf), 3)
+    order = np.argsort(vf_v, kind="stable")
+    vf_v, vf_f = vf_v[order], vf_f[order]
+    start = np.searchsorted(vf_v, np.arange(n_vertices))
+    deg = np.bincount(vf_v, minlength=n_vertices)
+    # for each (face, vertex) pair, all faces at that vertex
+    own_f = np.repeat(np.arange(nf), 3)
+    own_v = F.ravel()
+    cnt = deg[own_v]
+    rows = np.repeat(own_f, cnt)
+    offs = np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt)
+    cols = vf_f[np.repeat(start[own_v], cnt) + offs]
+    return _csr(rows, cols, nf)
+
+
+def _expand(indptr, indices, keys):
+    """For each entry of ``keys``, all CSR neighbours: (entry index, neighbour)."""
+    cnt = indptr[keys + 1] - indptr[keys]
+    ent = np.repeat(np.arange(len(keys)), cnt)
+    offs = np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt)
+    return ent, indices[np.repeat(indptr[keys], cnt) + offs]
+
+
+def _moller_trumbore(O, E, A, B, C):
+    """float64 ray-triangle: (sigma, u, v) for rays O + sigma E (rows broadcast)."""
+    e1, e2 = B - A, C - A
+    p = np.cross(E, e2)
+    det = np.einsum("...i,...i->...", e1, p)
+    tv = O - A
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inv = 1.0 / det
+        u = np.einsum("...i,...i->...", tv, p) * inv
+        q = np.cross(tv, e1)
+        v = np.einsum("...i,...i->...", E, q) * inv
+        t = np.einsum("...i,...i->...", e2, q) * inv
+    return t, u, v
+
+
+def _inside(u, v, tol=_TOL):
+    return (u >= -tol) & (v >= -tol) & (u + v <= 1.0 + tol)
+
+
+@dataclass
+class Hits:
+    """The first hit of every ray: light-travel time ``s`` (inf: no hit), the body index
+    and face (-1: none) and the proper hit point ``xp`` (NaN: none)."""
+
+    s: np.ndarray
+    body: np.ndarray
+    face: np.ndarray
+    xp: np.ndarray
+
+
+class _InertialTracer:
+    def __init__(self, body):
+        V, F = body.vertices, body.faces
+        self.centre = 0.5 * (V.min(axis=0) + V.max(axis=0))
+        r = float(np.max(np.linalg.norm(V - self.centre, axis=1)))
+        self.radius = r * (1 + 1e-6) + 1e-12
+        rs, TriangleMesh = _embree()
+        self.scene = rs.EmbreeScene()
+        keep = body._ok_faces
+        self.face_ids = np.flatnonzero(keep)
+        TriangleMesh(scene=self.scene, vertices=(V - self.centre).astype(np.float32),
+                     indices=F[keep].astype(np.int32))
+        self.A, self.B, self.C = V[F[:, 0]], V[F[:, 1]], V[F[:, 2]]
+        self.nbr = _vertex_neighbours(F, len(V))
+        self.body = body
+
+    def trace(self, origin, t_obs, d):
+        m = self.body.motion
+        n = len(d)
+        s_out = np.full(n, np.inf)
+        f_out = np.full(n, -1, dtype=np.intp)
+        xp_out = np.full((n, 3), np.nan)
+        o, e, e_len = rest_frame_rays(origin, t_obs, d, m.beta, m.a)
+        oc = o - self.centre
+        b = e @ oc
+        disc = b * b - (oc @ oc - self.radius**2)
+        sq = np.sqrt(np.maximum(disc, 0.0))
+        far = -b + sq
+        cand = np.flatnonzero((disc > 0) & (far > 0))
+        if not cand.size:
+            return s_out, f_out, xp_out
+        near = np.maximum(-b[cand] - sq[cand], 0.0)
+        ec = e[cand]
+        org = (oc + near[:, None] * ec).astype(np.float32)
+        dist = ((far[cand] - near) * (1 + 1e-6) + 1e-9 * self.radius).astype(np.float32)
+        prim = self.scene.run(org, ec.astype(np.float32), dists=dist)
+        hit = prim >= 0
+        rays = cand[hit]
+        if not rays.size:
+            return s_out, f_out, xp_out
+        faces = self.face_ids[prim[hit]]
+        E = e[rays]
+        sig, u, v = _moller_trumbore(o, E, self.A[faces], self.B[faces], self.C[faces])
+        good = _inside(u, v) & (sig >= 0)
+        if not good.all():
+            # a ray through an edge or a vertex: embree's float32 face may be a
+            # neighbour of the float64 one; test every face sharing a vertex with it
+            bad = np.flatnonzero(~good)
+            ent, nb = _expand(*self.nbr, faces[bad])
+            sg, uu, vv = _moller_trumbore(o, E[bad][ent], self.A[nb], self.B[nb], self.C[nb])
+            ok = _inside(uu, vv) & (sg >= 0)
+            sg = np.where(ok, sg, np.inf)
+            best = np.full(len(bad), np.inf)
+            np.minimum.at(best, ent, sg)
+            pick = np.full(len(bad), -1, dtype=np.intp)
+            win = ok & (sg == best[ent])
+            pick[ent[win]] = nb[win]
+            found = pick >= 0
+            faces[bad[found]] = pick[found]
+            sig[bad[found]] = best[found]
+            good[bad[found]] = True
+        rays, faces, sig = rays[good], faces[good], sig[good]
+        xp_out[rays] = o + sig[:, None] * e[rays]
+        s_out[rays] = sig / e_len[rays]
+        f_out[rays] = faces
+        return s_out, f_out, xp_out
+
+
+def _aabb_pairs(lo, hi):
+    """All pairs (i, j) of boxes [lo, hi] (n, 3) that overlap, via a uniform grid."""
+    n = len(lo)
+    ext = hi - lo
+    cell = max(float(np.median(ext.max(axis=1))) * 1.5, 1e-300)
+    g0 = lo.min(axis=0)
+    i_lo = np.floor((lo - g0) / cell).astype(np.int64)
+    i_hi = np.floor((hi - g0) / cell).astype(np.int64)
+    span = i_hi - i_lo + 1
+    dims = i_hi.max(axis=0) + 1
+    cnt = span.prod(axis=1)
+    box = np.repeat(np.arange(n), cnt)
+    k = np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt)
+    sp = span[box]
+    ix = i_lo[box, 0] + k % sp[:, 0]
+    iy = i_lo[box, 1] + (k // sp[:, 0]) % sp[:, 1]
+    iz = i_lo[box, 2] + k // (sp[:, 0] * sp[:, 1])
+    key = (ix * dims[1] + iy) * dims[2] + iz
+    order = np.argsort(key, kind="stable")
+    key, box = key[order], box[order]
+    uk, start, per = np.unique(key, return_index=True, return_counts=True)
+    # pairs within each cell
+    cell_of = np.repeat(np.arange(len(uk)), per)
+    rep = per[cell_of]
+    a = np.repeat(box, rep)
+    offs = np.arange(rep.sum()) - np.repeat(np.cumsum(rep) - rep, rep)
+    b = box[np.repeat(start[cell_of], rep) + offs]
+    ov = np.all((lo[a] <= hi[b]) & (lo[b] <= hi[a]), axis=1)
+    return _csr(a[ov], b[ov], n), (g0, cell, dims, uk, start, per, box)
+
+
+class _BornRigidTracer:
+    def __init__(self, body):
+        m = body.motion
+        V, F = body.vertices, body.faces
+        self.al = al = m.alpha
+        self.v0 = m.v0
+        self.g0 = m.gamma0
+        self.u0 = m.gamma0 * m.v0
+        self.x0 = np.asarray(m.x0, dtype=float)
+        c = 0.5 * (V.min(axis=0) + V.max(axis=0))
+        self.l_ref, self.qc = float(c[0]), c[1:].copy()
+        self.a_ref = 1.0 + al * self.l_ref
+        self.alp = al / (2.0 * self.a_ref)
+        P = np.column_stack([V[:, 0] - self.l_ref, V[:, 1:] - self.qc])
+        self.P = P
+        keep = body._ok_faces
+        self.face_ids = np.flatnonzero(keep)
+        Fk = F[keep]
+        self.A, self.B, self.C = P[F[:, 0]], P[F[:, 1]], P[F[:, 2]]
+        self.normal = body.face_normals       # (l, y, z) and (g, q) share the axes
+        L = np.column_stack([P[:, 1], P[:, 2], self._lift(P)])
+        edges = np.stack([np.linalg.norm(P[Fk[:, i]] - P[Fk[:, (i + 1) % 3]], axis=1)
+                          for i in range(3)], axis=1)
+        scale = float(np.max(np.abs(L))) + float(np.max(edges))
+        mu32 = 8.0 * 2.0**-24 * scale
+        eps = self.alp * edges.max(axis=1) ** 2 / 3.0 * (1 + 1e-6) + mu32
+        tri = L[Fk]                                   # (F, 3, 3)
+        top = tri.copy()
+        top[..., 2] += mu32
+        bot = tri.copy()
+        bot[..., 2] -= eps[:, None]
+        verts = np.concatenate([top, bot], axis=1)    # (F, 6, 3): 0-2 top, 3-5 bottom
+        idx = np.array([[0, 1, 2], [3, 5, 4], [0, 1, 4], [0, 4, 3], [1, 2, 5], [1, 5, 4],
+                        [2, 0, 3], [2, 3, 5]])
+        base = (np.arange(len(Fk)) * 6)[:, None, None]
+        faces8 = (base + idx[None]).reshape(-1, 3)
+        rs, TriangleMesh = _embree()
+        self.scene = rs.EmbreeScene()
+        TriangleMesh(scene=self.scene, vertices=verts.reshape(-1, 3).astype(np.float32),
+                     indices=faces8.astype(np.int32))
+        self.mu = 64.0 * 2.0**-24 * scale
+        lo = verts.min(axis=1) - self.mu
+        hi = verts.max(axis=1) + self.mu
+        self.box_lo, self.box_hi = lo, hi
+        self.glo, self.ghi = lo.min(axis=0), hi.max(axis=0)
+        (self.ov_ptr, self.ov_idx), self.grid = _aabb_pairs(lo, hi)
+
+    def _lift(self, P):
+        g = P[:, 0]
+        return g + self.alp * (g * g + P[:, 1] ** 2 + P[:, 2] ** 2)
+
+    # -- the ray in the wedge --------------------------------------------------------
+    def _ray(self, origin, t_obs, d):
+        al, g0, v0 = self.al, self.g0, self.v0
+        dx0 = float(origin[0] - self.x0[0])
+        q0 = np.asarray(origin[1:], dtype=float) - self.x0[1:] - self.qc
+        t = float(t_obs)
+        dxr, dq = d[:, 0], d[:, 1:]
+        em = np.sqrt((1.0 - v0) / (1.0 + v0))       # gamma0 (1 - v0), no cancellation
+        u0 = al * (dx0 - t) + em
+        u1 = al * (1.0 + dxr)
+        v0_ = al * (dx0 + t) + 1.0 / em
+        v1 = al * (dxr - 1.0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s_end = np.where(v1 < 0, v0_ / -v1, np.inf)
+            s_a = np.where(u0 > 0, 0.0, np.where(u1 > 0, -u0 / u1, np.inf))
+        s_start = np.maximum(s_a, 0.0)
+        if not v0_ > 0:                              # behind the visibility horizon
+            s_end = np.full(len(d), -np.inf)
+        h0 = (2 * g0 * (dx0 - v0 * t) - 2 * self.l_ref
+              + al * ((dx0 - t) * (dx0 + t) - self.l_ref**2 + q0 @ q0)) / (2 * self.a_ref)
+        h1 = (2 * g0 * (dxr + v0) + 2 * al * (dx0 * dxr + t + dq @ q0)) / (2 * self.a_ref)
+        return dict(q0=q0, dq=dq, h0=h0, h1=h1, s_start=s_start, s_end=s_end, u0=u0, u1=u1)
+
+    def _solve(self, R, rays, tris):
+        """Exact roots for pairs (ray, triangle): (s, g) of the first valid root or inf."""
+        al, alp = self.al, self.alp
+        n = self.normal[tris]
+        P0 = self.A[tris]
+        dq = R["dq"][rays]
+        q0 = R["q0"]
+        ng, nq = n[:, 0], n[:, 1:]
+        b1 = np.einsum("ij,ij->i", nq, dq)
+        b0 = np.einsum("ij,ij->i", n, P0) - nq @ q0
+        den = b1 * b1 + ng * ng
+        with np.errstate(divide="ignore", invalid="ignore"):
+            sc = b0 * b1 / den
+            gc = b0 * ng / den
+        Qc = q0 + sc[:, None] * dq
+        h1 = R["h1"][rays]
+        dq2 = np.einsum("ij,ij->i", dq, dq)
+        a = alp * (b1 * b1 + ng * ng * dq2)
+        b = -b1 * (1 + 2 * alp * gc) + 2 * alp * ng * np.einsum("ij,ij->i", Qc, dq) - h1 * ng
+        c = gc + alp * (gc * gc + np.einsum("ij,ij->i", Qc, Qc)) - (R["h0"] + h1 * sc)
+        disc = b * b - 4 * a * c
+        with np.errstate(divide="ignore", invalid="ignore"):
+            sq = np.sqrt(np.maximum(disc, 0.0))
+            qq = -0.5 * (b + np.copysign(sq, b))
+            taus = np.stack([np.where(a != 0, qq / a, np.inf), np.where(qq != 0, c / qq, np.inf)])
+        best_s = np.full(len(rays), np.inf)
+        best_g = np.full(len(rays), np.nan)
+        s_lo, s_hi = R["s_start"][rays], R["s_end"][rays]
+        u0, u1 = R["u0"], R["u1"][rays]
+        B, C = self.B[tris], self.C[tris]
+        e0, e1 = B - P0, C - P0
+        d00 = np.einsum("ij,ij->i", e0, e0)
+        d01 = np.einsum("ij,ij->i", e0, e1)
+        d11 = np.einsum("ij,ij->i", e1, e1)
+        inv = 1.0 / (d00 * d11 - d01 * d01)
+        for tau in taus:
+            s = sc + ng * tau
+            g = gc - b1 * tau
+            ok = (disc >= 0) & (den > 0) & np.isfinite(s) & (s >= s_lo) & (s <= s_hi)
+            ok &= (self.a_ref + al * g > 0) & (u0 + u1 * s > 0)
+            p = np.column_stack([g, q0 + s[:, None] * dq]) - P0
+            d20 = np.einsum("ij,ij->i", p, e0)
+            d21 = np.einsum("ij,ij->i", p, e1)
+            wb = (d11 * d20 - d01 * d21) * inv
+            wc = (d00 * d21 - d01 * d20) * inv
+            ok &= _inside(wb, wc) & (s < best_s)
+            best_s = np.where(ok, s, best_s)
+            best_g = np.where(ok, g, best_g)
+        return best_s, best_g
+
+    def _box_clip(self, Lo, w, lo, hi):
+        """Parameter interval of the lifted ray Lo + s w inside boxes [lo, hi]."""
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t1 = (lo - Lo) / w
+            t2 = (hi - Lo) / w
+        tmin = np.where(w == 0, np.where((Lo >= lo) & (Lo <= hi), -np.inf, np.inf),
+                        np.minimum(t1, t2))
+        tmax = np.where(w == 0, np.where((Lo >= lo) & (Lo <= hi), np.inf, -np.inf),
+                        np.maximum(t1, t2))
+        return tmin.max(axis=-1), tmax.min(axis=-1)
+
+    def _start_candidates(self, pts):
+        """(point index, triangle) for prisms whose inflated box contains each point."""
+        g0, cell, dims, uk, start, per, box = self.grid
+        ii = np.floor((pts - g0) / cell).astype(np.int64)
+        inside = np.all((ii >= 0) & (ii < dims), axis=1)
+        key = (ii[:, 0] * dims[1] + ii[:, 1]) * dims[2] + ii[:, 2]
+        pos = np.searchsorted(uk, key)
+        pos = np.minimum(pos, len(uk) - 1)
+        found = inside & (uk[pos] == key)
+        idx = np.flatnonzero(found)
+        cnt = per[pos[idx]]
+        ent = np.repeat(idx, cnt)
+        offs = np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt)
+        tri = box[np.repeat(start[pos[idx]], cnt) + offs]
+        p = pts[ent]
+        ok = np.all((p >= self.box_lo[tri]) & (p <= self.box_hi[tri]), axis=1)
+        return ent[ok], tri[ok]
+
+    def trace(self, origin, t_obs, d, max_iter=48):
+        n = len(d)
+        s_out = np.full(n, np.inf)
+        f_out = np.full(n, -1, dtype=np.intp)
+        xp_out = np.full((n, 3), np.nan)
+        R = self._ray(np.asarray(origin, dtype=float), t_obs, d)
+        Lo = np.concatenate([R["q0"], [R["h0"]]])
+        W = np.column_stack([R["dq"], R["h1"]])
+        b_in, b_out = self._box_clip(Lo, W, self.glo, self.ghi)
+        s_lo = np.maximum(b_in, R["s_start"])
+        s_hi = np.minimum(b_out, R["s_end"])
+        act = np.flatnonzero(s_lo < s_hi)
+        if not act.size:
+            return s_out, f_out, xp_out
+        best = np.full(n, np.inf)
+        best_g = np.full(n, np.nan)
+        best_f = np.full(n, -1, dtype=np.intp)
+
+        def consider(rays, tris):
+            if not len(rays):
+                return
+            s, g = self._solve(R, rays, tris)
+            better = s < best[rays]
+            if not better.any():
+                return
+            r, s, g, t = rays[better], s[better], g[better], tris[better]
+            # several candidates of one ray: keep the smallest s
+            order = np.lexsort((s, r))
+            r, s, g, t = r[order], s[order], g[order], t[order]
+            first = np.concatenate([[True], r[1:] != r[:-1]])
+            r, s, g, t = r[first], s[first], g[first], t[first]
+            upd = s < best[r]
+            best[r[upd]], best_g[r[upd]], best_f[r[upd]] = s[upd], g[upd], t[upd]
+
+        # rays that start inside the prisms' box: the prisms around their start points
+        inner = act[R["s_start"][act] > b_in[act]]
+        if inner.size:
+            pts = Lo + R["s_start"][inner, None] * W[inner]
+            ent, tri = self._start_candidates(pts)
+            consider(inner[ent], self.face_ids[tri])
+        cur = s_lo.copy()
+        wn = np.linalg.norm(W, axis=1)
+        for _ in range(max_iter):
+            if not act.size:
+                break
+            lim = np.minimum(s_hi[act], best[act])
+            go = cur[act] < lim
+            act = act[go]
+            if not act.size:
+                break
+            lim = lim[go]
+            org = Lo + cur[act, None] * W[act]
+            dirs = W[act] / wn[act, None]
+            dist = ((lim - cur[act]) * wn[act]).astype(np.float32)
+            prim = self.scene.run(org.astype(np.float32), dirs.astype(np.float32), dists=dist)
+            hit = prim >= 0
+            act = act[hit]
+            if not act.size:
+                break
+            ptri = prim[hit] // 8
+            ent, nb = _expand(self.ov_ptr, self.ov_idx, ptri)
+            consider(act[ent], self.face_ids[nb])
+            _, s_x = self._box_clip(Lo, W[act], self.box_lo[ptri], self.box_hi[ptri])
+            s_x = np.maximum(s_x, cur[act])
+            done = best[act] <= s_x
+            act = act[~done]
+            cur[act] = s_x[~done] + 0.5 * self.mu / wn[act]
+        if act.size:   # pragma: no cover - safety net: every face, exactly
+            for k in range(0, len(act), 64):
+                rr_ = act[k:k + 64]
+                rays = np.repeat(rr_, len(self.face_ids))
+                consider(rays, np.tile(self.face_ids, len(rr_)))
+        hitm = np.isfinite(best)
+        r = np.flatnonzero(hitm)
+        s_out[r] = best[r]
+        f_out[r] = best_f[r]
+        q = R["q0"] + best[r, None] * R["dq"][r]
+        xp_out[r] = np.column_stack([self.l_ref + best_g[r], q + self.qc])
+        return s_out, f_out, xp_out
+
+
+class Body:
+    r"""A moving body to render: a triangle mesh (proper coordinates), a motion, a texture
+    and an emission.
+
+    Parameters
+    ----------
+    mesh : relcourse Mesh, trimesh.Trimesh or (vertices, faces)
+        The body in its rest frame: vertices are proper offsets from the reference point
+        (the ``xp`` of the core). It needs triangles; both sides of a triangle are seen.
+    motion : relcourse.Inertial or relcourse.BornRigid
+    texture : callable, optional
+        ``texture(xp, normal, face) -> (..., 3)`` linear RGB (:mod:`relcourse.render.textures`);
+        default light grey. An :func:`~relcourse.render.image_texture` uses the mesh's UVs
+        where a trimesh mesh has them.
+    emission : Reflectance, Blackbody or Monochromatic, optional
+        Default :class:`~relcourse.render.Reflectance`.
+    name : str, optional
+
+    Raises
+    ------
+    TypeError
+        An unsupported motion (only inertial and Born-rigid bodies are rendered exactly).
+    RelativityError
+        A Born-rigid mesh reaching beyond the pivot (1 + alpha*l <= 0).
+
+    Examples
+    --------
+    >>> import relcourse as rc
+    >>> from relcourse import render as rr, shapes
+    >>> b = rr.Body(shapes.cube(1.0, subdivisions=1), rc.Inertial([0.9, 0, 0], a=[0, 4, 0]),
+    ...             texture=rr.checker(0.25))
+    >>> b
+    Body('cube', Inertial(beta=[0.9, 0.0, 0.0], a=[0.0, 4.0, 0.0]), 12 faces, checker(0.25), Reflectance(light=None, ambient=0.3))
+    """
+
+    def __init__(self, mesh, motion, texture=None, emission=None, name=None):
+        V, F, uv = _mesh_arrays(mesh)
+        if isinstance(motion, Inertial) or isinstance(motion, BornRigid):
+            motion.check_points(V)
+        else:
+            raise TypeError(
+                "motion: relcourse.render draws rc.Inertial and rc.BornRigid bodies exactly; "
+                f"got {type(motion).__name__}")
+        self.motion = motion
+        V.setflags(write=False)
+        F.setflags(write=False)
+        self.vertices, self.faces = V, F
+        self.face_normals, self._ok_faces = _face_normals(V, F)
+        self.face_normals.setflags(write=False)
+        if texture is None:
+            texture = solid()
+        if not callable(texture):
+            raise TypeError(f"texture: must be callable(xp, normal, face); got "
+                            f"{type(texture).__name__}")
+        if isinstance(texture, ImageTexture) and uv is not None:
+            texture = texture.for_mesh(V, F, uv)
+        self.texture = texture
+        self.emission = _check_emission(Reflectance() if emission is None else emission)
+        self.name = name if name is not None else (getattr(mesh, "name", "") or "body")
+        self._tracer = None
+
+    def __repr__(self):
+        return (f"Body({self.name!r}, {self.motion!r}, {len(self.faces)} faces, "
+                f"{self.texture!r}, {self.emission!r})")
+
+    @property
+    def tracer(self):
+        """The body's BVH (built on first use and kept)."""
+        if self._tracer is None:
+            self._tracer = (_InertialTracer(self) if isinstance(self.motion, Inertial)
+                            else _BornRigidTracer(self))
+        return self._tracer
+
+
+def trace(bodies, t_obs, directions, camera_position=(0.0, 0.0, 0.0)):
+    """First hits of the lab rays ``directions`` (N, 3) from the event (t_obs, camera).
+
+    Returns
+    -------
+    Hits
+        The latest emission (smallest ``s``) over all bodies, per ray.
+
+    Examples
+    --------
+    >>> import numpy as np, relcourse as rc
+    >>> from relcourse import render as rr, shapes
+    >>> b = rr.Body(shapes.cube(1.0, subdivisions=1), rc.Inertial([0, 0, 0], a=[0, 5, 0]))
+    >>> h = rr.intersections.trace([b], 0.0, np.array([[0.0, 1.0, 0.0], [1.0, 0, 0]]))
+    >>> h.s, h.face >= 0                       # the near face at y = 4.5; the other misses
+    (array([4.5, inf]), array([ True, False]))
+    """
+    d = np.asarray(directions, dtype=float).reshape(-1, 3)
+    origin = np.asarray(camera_position, dtype=float)
+    n = len(d)
+    s = np.full(n, np.inf)
+    bi = np.full(n, -1, dtype=np.intp)
+    fi = np.full(n, -1, dtype=np.intp)
+    xp = np.full((n, 3), np.nan)
+    for k, body in enumerate(bodies):
+        for a in range(0, n, _CHUNK):
+            sl = slice(a, a + _CHUNK)
+            sk, fk, xk = body.tracer.trace(origin, float(t_obs), d[sl])
+            win = sk < s[sl]
+            idx = np.flatnonzero(win) + a
+            s[idx], bi[idx], fi[idx], xp[idx] = sk[win], k, fk[win], xk[win]
+    return Hits(s=s, body=bi, face=fi, xp=xp)
+
+
+def doppler_at(body, xp, t_em, x_em, d):
+    r"""Doppler factor :math:`D = 1/(\gamma(1 + \hat{\mathbf d}\cdot\mathbf v))` (lab frame,
+    observer at rest) of the light from proper points ``xp`` emitted at (t_em, x_em) and
+    seen in direction ``d`` (towards the source); :math:`1 + \hat{\mathbf d}\cdot\mathbf v`
+    is formed without cancellation, as :math:`(1/\gamma^2 + |\hat{\mathbf d}\times\mathbf v|^2)
+    /(1 - \hat{\mathbf d}\cdot\mathbf v)` when :math:`\hat{\mathbf d}\cdot\mathbf v < 0`.
+
+    Born-rigid: :math:`v_x = (\alpha t + \gamma_0 v_0)/(\alpha\Delta x + \gamma_0)`,
+    :math:`1/\gamma = (1 + \alpha l)/(\alpha\Delta x + \gamma_0)` (the hyperbola through
+    the emission event).
+    """
+    m = body.motion
+    if isinstance(m, Inertial):
+        v = np.broadcast_to(m.beta, d.shape)
+        inv_g2 = np.full(len(d), m.one_minus_beta_sq)
+    else:
+        X = m.alpha * (x_em[:, 0] - m.x0[0]) + m.gamma0
+        vx = (m.alpha * t_em + m.gamma0 * m.v0) / X
+        v = np.zeros(d.shape)
+        v[:, 0] = vx
+        inv_g2 = ((1.0 + m.alpha * xp[:, 0]) / X) ** 2
+    c = np.einsum("ij,ij->i", d, v)
+    cr = np.cross(d, v)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        one_plus = np.where(c < 0, (inv_g2 + np.einsum("ij,ij->i", cr, cr)) / (1.0 - c),
+                            1.0 + c)
+    return np.sqrt(inv_g2) / one_plus
