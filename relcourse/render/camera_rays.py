@@ -44,9 +44,12 @@ coordinates :math:`\mathbf x' = P(\mathbf x - \mathbf a) - \gamma\boldsymbol\bet
           \mathbf e' = P(\hat{\mathbf d}) + \gamma\boldsymbol\beta ,
 
 with :math:`|\mathbf e'| = \gamma(1 + \boldsymbol\beta\cdot\hat{\mathbf d}) = 1/D`, D the
-Doppler factor of the light (the paper's eqs. doppler11-13). The unit direction
-:math:`\mathbf e'/|\mathbf e'|` and :math:`|\mathbf e'|` are taken from
-:func:`relcourse.aberrate`, which forms them without cancellation.
+Doppler factor of the light (the paper's eqs. doppler11-13): the aberration formula of
+:func:`relcourse.aberrate` for the photon direction :math:`-\hat{\mathbf d}`. Written out,
+:math:`\mathbf e' = \hat{\mathbf d} + \hat{\boldsymbol\beta}\,[(\gamma - 1)c + \gamma\beta]`
+with :math:`c = \hat{\boldsymbol\beta}\cdot\hat{\mathbf d}`, and
+:math:`1 + \beta c = (1/\gamma^2 + \beta^2(1 - c^2))/(1 - \beta c)` for c < 0 (no
+cancellation when looking back at a receding body).
 """
 
 __all__ = [
@@ -177,6 +180,9 @@ def pixel_grid(size):
     return np.broadcast_to(u, (h, w)), np.broadcast_to(v[:, None], (h, w))
 
 
+_CACHE = {}
+
+
 def pixel_directions(camera, size):
     r"""Unit directions :math:`\hat{\mathbf d}` (camera frame) of the pixel centres.
 
@@ -197,6 +203,20 @@ def pixel_directions(camera, size):
            [-0.447214,  0.894427,  0.      ]])
     """
     cam = _check_camera(camera)
+    key = (type(cam).__name__, tuple(cam.forward), tuple(cam.up), tuple(cam.right),
+           cam.fov_deg, check_size(size))
+    hit = _CACHE.get(key)
+    if hit is None:
+        hit = _pixel_directions(cam, size)
+        for a in hit:
+            a.setflags(write=False)
+        if len(_CACHE) >= 4:
+            _CACHE.pop(next(iter(_CACHE)))
+        _CACHE[key] = hit
+    return hit
+
+
+def _pixel_directions(cam, size):
     u, v = pixel_grid(size)
     if isinstance(cam, PinholeCamera):
         k = np.tan(np.radians(cam.fov_deg) / 2)
@@ -297,13 +317,25 @@ def rest_frame_rays(origin, t_obs, directions, beta, a):
     """
     beta = np.asarray(beta, dtype=float)
     dx = np.asarray(origin, dtype=float) - np.asarray(a, dtype=float)
+    d = np.asarray(directions, dtype=float)
     b2 = float(beta @ beta)
     if b2 == 0.0:
-        d = np.asarray(directions, dtype=float)
         return dx.copy(), d.copy(), np.ones(d.shape[:-1])
-    g = 1.0 / np.sqrt((1.0 - np.sqrt(b2)) * (1.0 + np.sqrt(b2)))
+    b = np.sqrt(b2)
+    g = 1.0 / np.sqrt((1.0 - b) * (1.0 + b))
     o = dx + beta * ((g * g / (1.0 + g)) * float(beta @ dx) - g * float(t_obs))
-    # photon direction -d in the lab -> rest frame (which moves with beta: the lab moves
-    # with -beta relative to it); omega_rest / omega_lab = gamma (1 + beta . d)
-    n_rest, ratio = aberrate(-np.asarray(directions, dtype=float), -beta, return_doppler=True)
-    return o, -n_rest, ratio
+    bh = beta / b
+    dX, dY, dZ = d[..., 0], d[..., 1], d[..., 2]
+    c = bh[0] * dX + bh[1] * dY + bh[2] * dZ
+    k = (g - 1.0) * c + g * b
+    e = np.empty(d.shape)
+    e[..., 0] = dX + k * bh[0]
+    e[..., 1] = dY + k * bh[1]
+    e[..., 2] = dZ + k * bh[2]
+    e /= np.sqrt(e[..., 0] ** 2 + e[..., 1] ** 2 + e[..., 2] ** 2)[..., None]
+    # |e'| = gamma (1 + b c); for c < 0 as gamma (1/gamma^2 + b^2 (1 - c^2)) / (1 - b c)
+    with np.errstate(invalid="ignore"):
+        s2 = np.maximum((1.0 - c) * (1.0 + c), 0.0)
+        e_len = np.where(c < 0, g * ((1.0 - b) * (1.0 + b) + b2 * s2) / (1.0 - b * c),
+                         g * (1.0 + b * c))
+    return o, e, e_len

@@ -279,16 +279,21 @@ def render(bodies, camera, t_obs, size=(256, 256), effects="all", supersample=1,
 
     XYZ = full((3,), 0.0)
     XYZ[r] = xyz
-    lin_raw = np.tile(bg_lin, (n, 1))
-    lin_raw[r] = xyz_to_linear_srgb(xyz * expo)
-    if k > 1:
+    bg_fit = _fit_to_display(bg_lin[None, :])
+    lin = np.tile(bg_fit, (n, 1))
+    rgb = np.tile(np.asarray(srgb_encode(bg_fit)), (n, 1))
+    if k == 1:
+        if len(r):
+            lin[r] = _fit_to_display(xyz_to_linear_srgb(xyz * expo))
+            rgb[r] = srgb_encode(lin[r])
+    else:
         d2, kc2, _, idx2, hits2 = _trace_grid(bodies, cam, t_obs, (k * w, k * h), bc, cpos)
         r2, *_, xyz2 = shade(d2, kc2, idx2, hits2)
         sub = np.tile(bg_lin, (k * k * n, 1))
-        sub[r2] = xyz_to_linear_srgb(xyz2 * expo)
-        lin_raw = sub.reshape(h, k, w, k, 3).mean(axis=(1, 3)).reshape(n, 3)
-    lin = _fit_to_display(lin_raw)
-    rgb = np.asarray(srgb_encode(lin))
+        if len(r2):
+            sub[r2] = xyz_to_linear_srgb(xyz2 * expo)
+        lin = _fit_to_display(sub.reshape(h, k, w, k, 3).mean(axis=(1, 3)).reshape(n, 3))
+        rgb = np.asarray(srgb_encode(lin))
     hit = full((), False, bool)
     hit[r] = True
     body = full((), -1, np.intp)

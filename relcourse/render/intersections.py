@@ -178,18 +178,30 @@ def _expand(indptr, indices, keys):
     return ent, indices[np.repeat(indptr[keys], cnt) + offs]
 
 
+def _dot(a, b):
+    return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1] + a[..., 2] * b[..., 2]
+
+
+def _cross(a, b):
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
+    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
+    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    return out
+
+
 def _moller_trumbore(O, E, A, B, C):
     """float64 ray-triangle: (sigma, u, v) for rays O + sigma E (rows broadcast)."""
     e1, e2 = B - A, C - A
-    p = np.cross(E, e2)
-    det = np.einsum("...i,...i->...", e1, p)
+    p = _cross(E, e2)
+    det = _dot(e1, p)
     tv = O - A
     with np.errstate(divide="ignore", invalid="ignore"):
         inv = 1.0 / det
-        u = np.einsum("...i,...i->...", tv, p) * inv
-        q = np.cross(tv, e1)
-        v = np.einsum("...i,...i->...", E, q) * inv
-        t = np.einsum("...i,...i->...", e2, q) * inv
+        u = _dot(tv, p) * inv
+        q = _cross(tv, e1)
+        v = _dot(E, q) * inv
+        t = _dot(e2, q) * inv
     return t, u, v
 
 
@@ -326,7 +338,16 @@ class _BornRigidTracer:
         self.face_ids = np.flatnonzero(keep)
         Fk = F[keep]
         self.A, self.B, self.C = P[F[:, 0]], P[F[:, 1]], P[F[:, 2]]
-        self.normal = body.face_normals       # (l, y, z) and (g, q) share the axes
+        self.normal = N = body.face_normals   # (l, y, z) and (g, q) share the axes
+        self.nG, self.nY, self.nZ = (np.ascontiguousarray(N[:, k]) for k in range(3))
+        self.Ag, self.Ay, self.Az = (np.ascontiguousarray(self.A[:, k]) for k in range(3))
+        E0, E1 = self.B - self.A, self.C - self.A
+        self.E0g, self.E0y, self.E0z = (np.ascontiguousarray(E0[:, k]) for k in range(3))
+        self.E1g, self.E1y, self.E1z = (np.ascontiguousarray(E1[:, k]) for k in range(3))
+        self.d00, self.d01, self.d11 = _dot(E0, E0), _dot(E0, E1), _dot(E1, E1)
+        with np.errstate(divide="ignore"):
+            self.inv = 1.0 / (self.d00 * self.d11 - self.d01 * self.d01)
+        self.nA = _dot(N, self.A)
         L = np.column_stack([P[:, 1], P[:, 2], self._lift(P)])
         edges = np.stack([np.linalg.norm(P[Fk[:, i]] - P[Fk[:, (i + 1) % 3]], axis=1)
                           for i in range(3)], axis=1)
@@ -379,68 +400,71 @@ class _BornRigidTracer:
         h0 = (2 * g0 * (dx0 - v0 * t) - 2 * self.l_ref
               + al * ((dx0 - t) * (dx0 + t) - self.l_ref**2 + q0 @ q0)) / (2 * self.a_ref)
         h1 = (2 * g0 * (dxr + v0) + 2 * al * (dx0 * dxr + t + dq @ q0)) / (2 * self.a_ref)
-        return dict(q0=q0, dq=dq, h0=h0, h1=h1, s_start=s_start, s_end=s_end, u0=u0, u1=u1)
+        dqy, dqz = np.ascontiguousarray(dq[:, 0]), np.ascontiguousarray(dq[:, 1])
+        return dict(q0=q0, dq=dq, dqy=dqy, dqz=dqz, dq2=dqy * dqy + dqz * dqz, h0=h0, h1=h1,
+                    s_start=s_start, s_end=s_end, u0=u0, u1=u1,
+                    b0=self.nA - (self.nY * q0[0] + self.nZ * q0[1]))
 
     def _solve(self, R, rays, tris):
         """Exact roots for pairs (ray, triangle): (s, g) of the first valid root or inf."""
         al, alp = self.al, self.alp
-        n = self.normal[tris]
-        P0 = self.A[tris]
-        dq = R["dq"][rays]
-        q0 = R["q0"]
-        ng, nq = n[:, 0], n[:, 1:]
-        b1 = np.einsum("ij,ij->i", nq, dq)
-        b0 = np.einsum("ij,ij->i", n, P0) - nq @ q0
+        q0y, q0z = R["q0"]
+        ng, ny, nz = self.nG[tris], self.nY[tris], self.nZ[tris]
+        dqy, dqz = R["dqy"][rays], R["dqz"][rays]
+        h1 = R["h1"][rays]
+        b1 = ny * dqy + nz * dqz
+        b0 = R["b0"][tris]
         den = b1 * b1 + ng * ng
         with np.errstate(divide="ignore", invalid="ignore"):
-            sc = b0 * b1 / den
-            gc = b0 * ng / den
-        Qc = q0 + sc[:, None] * dq
-        h1 = R["h1"][rays]
-        dq2 = np.einsum("ij,ij->i", dq, dq)
-        a = alp * (b1 * b1 + ng * ng * dq2)
-        b = -b1 * (1 + 2 * alp * gc) + 2 * alp * ng * np.einsum("ij,ij->i", Qc, dq) - h1 * ng
-        c = gc + alp * (gc * gc + np.einsum("ij,ij->i", Qc, Qc)) - (R["h0"] + h1 * sc)
+            f = b0 / den
+        sc, gc = f * b1, f * ng
+        Qy, Qz = q0y + sc * dqy, q0z + sc * dqz
+        a = alp * (b1 * b1 + ng * ng * R["dq2"][rays])
+        b = 2 * alp * (ng * (Qy * dqy + Qz * dqz) - b1 * gc) - b1 - h1 * ng
+        c = gc + alp * (gc * gc + Qy * Qy + Qz * Qz) - (R["h0"] + h1 * sc)
         disc = b * b - 4 * a * c
         with np.errstate(divide="ignore", invalid="ignore"):
-            sq = np.sqrt(np.maximum(disc, 0.0))
-            qq = -0.5 * (b + np.copysign(sq, b))
-            taus = np.stack([np.where(a != 0, qq / a, np.inf), np.where(qq != 0, c / qq, np.inf)])
+            qq = -0.5 * (b + np.copysign(np.sqrt(np.maximum(disc, 0.0)), b))
+            taus = (qq / a, c / qq)
+        ok0 = (disc >= 0) & (den > 0)
+        s_lo, s_hi = R["s_start"][rays], R["s_end"][rays]
+        u1 = R["u1"][rays]
+        g0, y0, z0 = self.Ag[tris], self.Ay[tris], self.Az[tris]
         best_s = np.full(len(rays), np.inf)
         best_g = np.full(len(rays), np.nan)
-        s_lo, s_hi = R["s_start"][rays], R["s_end"][rays]
-        u0, u1 = R["u0"], R["u1"][rays]
-        B, C = self.B[tris], self.C[tris]
-        e0, e1 = B - P0, C - P0
-        d00 = np.einsum("ij,ij->i", e0, e0)
-        d01 = np.einsum("ij,ij->i", e0, e1)
-        d11 = np.einsum("ij,ij->i", e1, e1)
-        inv = 1.0 / (d00 * d11 - d01 * d01)
         for tau in taus:
             s = sc + ng * tau
             g = gc - b1 * tau
-            ok = (disc >= 0) & (den > 0) & np.isfinite(s) & (s >= s_lo) & (s <= s_hi)
-            ok &= (self.a_ref + al * g > 0) & (u0 + u1 * s > 0)
-            p = np.column_stack([g, q0 + s[:, None] * dq]) - P0
-            d20 = np.einsum("ij,ij->i", p, e0)
-            d21 = np.einsum("ij,ij->i", p, e1)
-            wb = (d11 * d20 - d01 * d21) * inv
-            wc = (d00 * d21 - d01 * d20) * inv
-            ok &= _inside(wb, wc) & (s < best_s)
+            ok = ok0 & (s >= s_lo) & (s <= s_hi) & (self.a_ref + al * g > 0)
+            ok &= (R["u0"] + u1 * s > 0) & (s < best_s)
+            pg, py, pz = g - g0, q0y + s * dqy - y0, q0z + s * dqz - z0
+            d20 = pg * self.E0g[tris] + py * self.E0y[tris] + pz * self.E0z[tris]
+            d21 = pg * self.E1g[tris] + py * self.E1y[tris] + pz * self.E1z[tris]
+            wb = (self.d11[tris] * d20 - self.d01[tris] * d21) * self.inv[tris]
+            wc = (self.d00[tris] * d21 - self.d01[tris] * d20) * self.inv[tris]
+            ok &= (wb >= -_TOL) & (wc >= -_TOL) & (wb + wc <= 1.0 + _TOL)
             best_s = np.where(ok, s, best_s)
             best_g = np.where(ok, g, best_g)
         return best_s, best_g
 
     def _box_clip(self, Lo, w, lo, hi):
         """Parameter interval of the lifted ray Lo + s w inside boxes [lo, hi]."""
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t1 = (lo - Lo) / w
-            t2 = (hi - Lo) / w
-        tmin = np.where(w == 0, np.where((Lo >= lo) & (Lo <= hi), -np.inf, np.inf),
-                        np.minimum(t1, t2))
-        tmax = np.where(w == 0, np.where((Lo >= lo) & (Lo <= hi), np.inf, -np.inf),
-                        np.maximum(t1, t2))
-        return tmin.max(axis=-1), tmax.min(axis=-1)
+        tmin = np.full(len(w), -np.inf)
+        tmax = np.full(len(w), np.inf)
+        for k in range(3):
+            wk = w[:, k]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                inv = 1.0 / wk
+                t1 = (lo[..., k] - Lo[k]) * inv
+                t2 = (hi[..., k] - Lo[k]) * inv
+            flat = wk == 0
+            if flat.any():
+                inside = (Lo[k] >= lo[..., k]) & (Lo[k] <= hi[..., k])
+                t1 = np.where(flat, np.where(inside, -np.inf, np.inf), t1)
+                t2 = np.where(flat, np.where(inside, np.inf, -np.inf), t2)
+            tmin = np.maximum(tmin, np.minimum(t1, t2))
+            tmax = np.minimum(tmax, np.maximum(t1, t2))
+        return tmin, tmax
 
     def _start_candidates(self, pts):
         """(point index, triangle) for prisms whose inflated box contains each point."""
@@ -520,8 +544,14 @@ class _BornRigidTracer:
             if not act.size:
                 break
             ptri = prim[hit] // 8
+            consider(act, self.face_ids[ptri])           # the prism hit first, then
             ent, nb = _expand(self.ov_ptr, self.ov_idx, ptri)
-            consider(act[ent], self.face_ids[nb])
+            ra = act[ent]
+            # ... the overlapping prisms whose box the ray enters before the best root
+            # so far (a root lies inside its prism, so none of the others can beat it)
+            ent_s, _ = self._box_clip(Lo, W[ra], self.box_lo[nb], self.box_hi[nb])
+            keep = (ent_s <= best[ra]) & (nb != ptri[ent])
+            consider(ra[keep], self.face_ids[nb[keep]])
             _, s_x = self._box_clip(Lo, W[act], self.box_lo[ptri], self.box_hi[ptri])
             s_x = np.maximum(s_x, cur[act])
             done = best[act] <= s_x
@@ -670,9 +700,8 @@ def doppler_at(body, xp, t_em, x_em, d):
         v = np.zeros(d.shape)
         v[:, 0] = vx
         inv_g2 = ((1.0 + m.alpha * xp[:, 0]) / X) ** 2
-    c = np.einsum("ij,ij->i", d, v)
-    cr = np.cross(d, v)
+    c = _dot(d, v)
+    cr = _cross(d, v)
     with np.errstate(divide="ignore", invalid="ignore"):
-        one_plus = np.where(c < 0, (inv_g2 + np.einsum("ij,ij->i", cr, cr)) / (1.0 - c),
-                            1.0 + c)
+        one_plus = np.where(c < 0, (inv_g2 + _dot(cr, cr)) / (1.0 - c), 1.0 + c)
     return np.sqrt(inv_g2) / one_plus

@@ -363,10 +363,11 @@ def _check_emission(emission):
 
 def _fit_to_display(lin):
     """The stated gamut / exposure rule on linear sRGB (n, 3): see the module docstring."""
-    Y = lin @ _LUMA
+    R, G, B = lin[:, 0], lin[:, 1], lin[:, 2]
+    Y = _LUMA[0] * R + _LUMA[1] * G + _LUMA[2] * B
     Yc = np.clip(Y, 0.0, 1.0)
-    lo = lin.min(axis=1)
-    hi = lin.max(axis=1)
+    lo = np.minimum(np.minimum(R, G), B)
+    hi = np.maximum(np.maximum(R, G), B)
     with np.errstate(divide="ignore", invalid="ignore"):
         t_lo = np.where(lo < 0, Yc / (Yc - lo), 1.0)
         t_hi = np.where(hi > 1, (1.0 - Yc) / (hi - Yc), 1.0)
