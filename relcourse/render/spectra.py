@@ -372,7 +372,7 @@ def _fit_to_display(lin):
         t_lo = np.where(lo < 0, Yc / (Yc - lo), 1.0)
         t_hi = np.where(hi > 1, (1.0 - Yc) / (hi - Yc), 1.0)
     t = np.clip(np.nan_to_num(np.minimum(t_lo, t_hi), nan=0.0), 0.0, 1.0)
-    out = Yc[:, None] + t[:, None] * (lin - Yc[:, None])
+    out = np.where((t < 1.0)[:, None], Yc[:, None] + t[:, None] * (lin - Yc[:, None]), lin)
     out = np.where((Y >= 1.0)[:, None], 1.0, out)
     out = np.where((Y <= 0.0)[:, None], 0.0, out)
     return np.clip(out, 0.0, 1.0)      # rounding only: every value is already in [0, 1]
