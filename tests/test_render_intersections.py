@@ -160,7 +160,7 @@ def test_born_rigid_sphere_every_pixel_exact_and_no_hit_missed():
         cam = rr.AngularCamera(rc.apparent_position(m, [0.1, 0, 0.05], t_obs), fov_deg=50)
         img = rr.render(body, cam, t_obs, size=(28, 22), effects="all")
         check_exact(img, body)
-        s_ref, f_ref = born_reference(img, body)
+        s_ref, _ = born_reference(img, body)
         np.testing.assert_array_equal(img.hit, np.isfinite(s_ref))     # identical masks
         h = img.hit
         np.testing.assert_allclose(img.t_obs - img.t_em[h], s_ref[h], rtol=1e-5)

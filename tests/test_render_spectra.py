@@ -129,7 +129,7 @@ def test_received_reflectance_spectrum_is_D5_L_of_lambda_D():
 
 
 def test_exposure_is_one_per_scene_and_the_display_rule_keeps_hue_and_luminance():
-    body, cam, t, n = moving_sphere(rr.Reflectance(), beta=0.9)
+    body, cam, t, _ = moving_sphere(rr.Reflectance(), beta=0.9)
     frames = [rr.render(body, cam, tt, size=(8, 8)) for tt in (t, t + 3.0)]
     assert frames[0].exposure == frames[1].exposure == pytest.approx(1.0, abs=2e-3)
     assert rr.spectra.exposure_for([rr.Monochromatic(580.0)]) < 1.0    # yellow just fits

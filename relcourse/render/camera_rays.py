@@ -198,9 +198,9 @@ def pixel_directions(camera, size):
     >>> from relcourse import render as rr
     >>> d, ok = rr.camera_rays.pixel_directions(rc.PinholeCamera([0, 1, 0], fov_deg=90),
     ...                                         (2, 1))
-    >>> np.round(d[0], 6)                 # u = -0.5, +0.5: tan(45 deg) * 0.5 sideways
-    array([[ 0.447214,  0.894427,  0.      ],
-           [-0.447214,  0.894427,  0.      ]])
+    >>> np.round(d[0], 6)                 # u = -0.5, +0.5: right is +x here
+    array([[-0.447214,  0.894427,  0.      ],
+           [ 0.447214,  0.894427,  0.      ]])
     """
     cam = _check_camera(camera)
     key = (type(cam).__name__, tuple(cam.forward), tuple(cam.up), tuple(cam.right),
@@ -271,9 +271,9 @@ def camera_to_lab(directions, camera_velocity):
     >>> import numpy as np
     >>> from relcourse import render as rr
     >>> d, k = rr.camera_rays.camera_to_lab([[0.0, 1.0, 0.0], [1.0, 0, 0]], [0.6, 0, 0])
-    >>> np.round(d, 12), np.round(k, 12)     # sideways in the camera: forward in the lab
-    (array([[0.6, 0.8, 0. ],
-           [1. , 0. , 0. ]]), array([1.25, 2.  ]))
+    >>> np.round(d, 12) + 0.0, np.round(k, 12)    # sideways in the camera: from behind
+    (array([[-0.6,  0.8,  0. ],
+           [ 1. ,  0. ,  0. ]]), array([0.8, 2. ]))
     """
     bc = as_vector3("camera_velocity", camera_velocity)
     d = np.asarray(directions, dtype=float)

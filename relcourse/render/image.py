@@ -219,11 +219,11 @@ def render(bodies, camera, t_obs, size=(256, 256), effects="all", supersample=1,
     >>> from relcourse import render as rr, shapes
     >>> cube = rr.Body(shapes.cube(1.0), rc.Inertial([0.9, 0, 0], a=[0, 6, 0]),
     ...                texture=rr.checker(0.25))
-    >>> img = rr.render(cube, rr.AngularCamera([0, 1, 0], fov_deg=40), 0.0, size=(32, 24))
+    >>> img = rr.render(cube, rr.AngularCamera([0, 1, 0], fov_deg=40), 6.0, size=(32, 24))
     >>> img.rgb.shape, bool(img.hit.any())
     ((24, 32, 3), True)
     >>> h = img.hit
-    >>> bool(np.allclose(np.linalg.norm(img.x_em[h], axis=1), -img.t_em[h]))  # light cone
+    >>> bool(np.allclose(np.linalg.norm(img.x_em[h], axis=1), 6.0 - img.t_em[h]))  # light cone
     True
     """
     bodies = _as_bodies(bodies)
@@ -270,7 +270,7 @@ def render(bodies, camera, t_obs, size=(256, 256), effects="all", supersample=1,
         return r, s, x_em, t_em, bi, fi, xp, normal, D, xyz
 
     d, k_cam, valid, idx, hits = _trace_grid(bodies, cam, t_obs, (w, h), bc, cpos)
-    r, s, x_em, t_em, bi, fi, xp, normal, D, xyz = shade(d, k_cam, idx, hits)
+    r, _, x_em, t_em, bi, fi, xp, normal, D, xyz = shade(d, k_cam, idx, hits)
     n = w * h
     bg_lin = np.where(bg <= 0.04045, bg / 12.92, ((bg + 0.055) / 1.055) ** 2.4)
 
@@ -288,7 +288,8 @@ def render(bodies, camera, t_obs, size=(256, 256), effects="all", supersample=1,
             rgb[r] = srgb_encode(lin[r])
     else:
         d2, kc2, _, idx2, hits2 = _trace_grid(bodies, cam, t_obs, (k * w, k * h), bc, cpos)
-        r2, *_, xyz2 = shade(d2, kc2, idx2, hits2)
+        shaded = shade(d2, kc2, idx2, hits2)
+        r2, xyz2 = shaded[0], shaded[-1]
         sub = np.tile(bg_lin, (k * k * n, 1))
         if len(r2):
             sub[r2] = xyz_to_linear_srgb(xyz2 * expo)
@@ -373,7 +374,7 @@ def triptych(bodies, camera, t_obs, size=(256, 256), **kwargs):
     >>> from relcourse import render as rr, shapes
     >>> cube = rr.Body(shapes.cube(1.0), rc.Inertial([0.9, 0, 0], a=[0, 6, 0]),
     ...                texture=rr.checker(0.25))
-    >>> t = rr.triptych(cube, rr.AngularCamera([0, 1, 0], fov_deg=40), 0.0, size=(16, 12))
+    >>> t = rr.triptych(cube, rr.AngularCamera([0, 1, 0], fov_deg=40), 6.0, size=(16, 12))
     >>> [im.effects for im in t]
     ['geometry', 'doppler', 'all']
     """

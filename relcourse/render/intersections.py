@@ -1,12 +1,13 @@
 r"""Intersections: where each pixel's past light ray first meets a moving body.
 
-The ray of a pixel is :math:`t(s) = t_{obs} - s`, :math:`\mathbf x(s) = \mathbf c + s\hat{\mathbf d}`
-(:mod:`relcourse.render.camera_rays`). The first body point it meets (smallest
-:math:`s`, i.e. the latest emission time) is what the pixel shows; with several bodies
-the latest emission time over all of them wins.
+The ray of a pixel is :math:`t(s) = t_{obs} - s`,
+:math:`\mathbf x(s) = \mathbf c + s\hat{\mathbf d}` (:mod:`relcourse.render.camera_rays`).
+The first body point it meets (smallest :math:`s`, i.e. the latest emission time) is what
+the pixel shows; with several bodies the latest emission time over all of them wins.
 
 **Inertial bodies** (:class:`relcourse.Inertial`). In the body's rest frame the body is
-static and the ray is the straight line :math:`\mathbf x'(\sigma) = \mathbf o' + \sigma\hat{\mathbf e}'`
+static and the ray is the straight line
+:math:`\mathbf x'(\sigma) = \mathbf o' + \sigma\hat{\mathbf e}'`
 (:func:`~relcourse.render.camera_rays.rest_frame_rays`), :math:`\sigma = s\,|\mathbf e'|`.
 An embree BVH (through ``embreex``, the ray engine of ``trimesh.ray.ray_pyembree``) finds
 the first triangle hit in float32; each hit is then recomputed in float64 against that
@@ -602,8 +603,8 @@ class Body:
     >>> from relcourse import render as rr, shapes
     >>> b = rr.Body(shapes.cube(1.0, subdivisions=1), rc.Inertial([0.9, 0, 0], a=[0, 4, 0]),
     ...             texture=rr.checker(0.25))
-    >>> b
-    Body('cube', Inertial(beta=[0.9, 0.0, 0.0], a=[0.0, 4.0, 0.0]), 12 faces, checker(0.25), Reflectance(light=None, ambient=0.3))
+    >>> b.name, len(b.faces), b.texture, b.emission
+    ('cube', 48, checker(0.25), Reflectance(light=None, ambient=0.3))
     """
 
     def __init__(self, mesh, motion, texture=None, emission=None, name=None):

@@ -90,8 +90,8 @@ def planck(nm, T):
     Examples
     --------
     >>> from relcourse.render import spectra
-    >>> float(spectra.planck(500.0, 5800.0))          # about 2.6e13 W sr^-1 m^-3
-    26414.0...
+    >>> float(spectra.planck(500.0, 5800.0))          # 2.69e13 W sr^-1 m^-3
+    26882.19...
     """
     lam = np.asarray(nm, dtype=float) * 1e-9
     with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
@@ -215,7 +215,7 @@ class Reflectance(Emission):
     ----------
     light : array_like, shape (3,), optional
         Direction (rest frame) towards a distant D65 light: Lambertian shading
-        :math:`\text{ambient} + (1 - \text{ambient})\max(0, \hat{\mathbf n}\cdot\hat{\boldsymbol\ell})`.
+        :math:`a + (1 - a)\max(0, \hat{\mathbf n}\cdot\hat{\boldsymbol\ell})`, a = ``ambient``.
         None (default): uniform illumination (every surface element shows its colour).
     ambient : float, optional
         Share of uniform light with ``light`` set, in [0, 1].
@@ -233,8 +233,11 @@ class Reflectance(Emission):
     >>> e = rr.Reflectance()
     >>> np.round(e.rest_white_xyz(), 3)                 # white at rest: the D65 white point
     array([0.95 , 1.   , 1.089])
-    >>> bool(e.xyz([[1, 1, 1]], [2.0])[0, 1] > 16)      # blueshifted and D^4 brighter
-    True
+    >>> D = [0.8, 1.0, 1.25]                   # luminance Y: colour shift only, then D^4 too
+    >>> np.round(e.xyz([[1, 1, 1]] * 3, D, searchlight=False)[:, 1], 3)
+    array([0.827, 1.   , 0.923])
+    >>> np.round(e.xyz([[1, 1, 1]] * 3, D)[:, 1], 3)
+    array([0.339, 1.   , 2.253])
     """
 
     def __init__(self, light=None, ambient=0.3):
@@ -265,7 +268,6 @@ class Reflectance(Emission):
 
     @functools.cached_property
     def _table(self):
-        _, _, d65 = _basis_table()
         wl = _WL
         norm = float(np.sum(_cmf()[:, 1] * _d65(wl)))     # Y of the white reflector
 
