@@ -125,7 +125,7 @@ class AngularCamera:
     def camera_coordinates(self, points):
         """Coordinates (right, up, forward) of ``points``, shape (..., 3)."""
         p = np.asarray(points, dtype=float)
-        return p @ np.stack([self.right, self.up, self.forward]).T
+        return np.einsum("...j,ij->...i", p, np.stack([self.right, self.up, self.forward]))
 
     def project(self, points):
         """Image coordinates ``(u, v)`` of ``points`` (..., 3); see the class docstring."""

@@ -18,8 +18,6 @@ velocity. Every pixel field is kept, so the image can be checked against the cor
 
 __all__ = ["RenderedImage", "Triptych", "render", "triptych"]
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from ..errors import RelativityError, as_vector3, check_finite
@@ -52,9 +50,11 @@ def _effects_name(doppler, searchlight):
             (False, True): "geometry+searchlight", (True, True): "all"}[(doppler, searchlight)]
 
 
-@dataclass(frozen=True, eq=False)
 class RenderedImage:
     """A rendered camera image with every per-pixel quantity (H rows, W columns).
+
+    The arrays are read-only; the per-pixel fields other than ``rgb`` and ``direction``
+    are assembled from the hit pixels on first access.
 
     Attributes
     ----------
@@ -88,32 +88,70 @@ class RenderedImage:
         or "all".
     """
 
-    rgb: np.ndarray
-    hit: np.ndarray
-    body: np.ndarray
-    face: np.ndarray
-    xp: np.ndarray
-    normal: np.ndarray
-    t_em: np.ndarray
-    x_em: np.ndarray
-    direction: np.ndarray
-    doppler: np.ndarray
-    intensity: np.ndarray
-    xyz: np.ndarray
-    linear: np.ndarray
-    camera: object
-    t_obs: float
-    size: tuple
-    effects: str
-    exposure: float
-    camera_velocity: np.ndarray
-    camera_position: np.ndarray
-    supersample: int
+    def __init__(self, rgb, direction, pixels, fields, lin_bg, **meta):
+        d = self.__dict__
+        d["rgb"], d["direction"], d["_pixels"], d["_fields"] = rgb, direction, pixels, fields
+        d["_lin_bg"] = lin_bg
+        d.update(meta)
+
+    def __setattr__(self, name, value):
+        raise AttributeError(f"RenderedImage is read-only (cannot set {name!r})")
 
     def __repr__(self):
         w, h = self.size
         return (f"RenderedImage({w}x{h}, t_obs={self.t_obs:g}, effects={self.effects!r}, "
-                f"{int(self.hit.sum())} hit pixels)")
+                f"{len(self._pixels)} hit pixels)")
+
+    def _full(self, key, fill, dtype=float):
+        w, h = self.size
+        vals = self._fields[key]
+        out = np.full((w * h, *vals.shape[1:]), fill, dtype=dtype)
+        out[self._pixels] = vals
+        out = out.reshape(h, w, *vals.shape[1:])
+        out.setflags(write=False)
+        self.__dict__[key] = out
+        return out
+
+    @property
+    def hit(self):
+        if "hit" not in self.__dict__:
+            w, h = self.size
+            out = np.zeros(w * h, dtype=bool)
+            out[self._pixels] = True
+            out = out.reshape(h, w)
+            out.setflags(write=False)
+            self.__dict__["hit"] = out
+        return self.__dict__["hit"]
+
+    @property
+    def body(self):
+        got = self.__dict__.get("body")
+        return got if got is not None else self._full("body", -1, np.intp)
+
+    @property
+    def face(self):
+        got = self.__dict__.get("face")
+        return got if got is not None else self._full("face", -1, np.intp)
+
+    def __getattr__(self, name):
+        # the lazily assembled per-pixel fields
+        fills = {"xp": np.nan, "normal": np.nan, "t_em": np.nan, "x_em": np.nan,
+                 "doppler": np.nan, "intensity": np.nan, "xyz": 0.0}
+        if name in fills:
+            return self._full(name, fills[name])
+        if name == "linear":
+            w, h = self.size
+            if "linear_all" in self._fields:
+                out = self._fields["linear_all"].reshape(h, w, 3)
+                out.setflags(write=False)
+            else:
+                out = np.tile(self._lin_bg, (w * h, 1))
+                out[self._pixels] = self._fields["linear"]
+                out = out.reshape(h, w, 3)
+                out.setflags(write=False)
+            self.__dict__["linear"] = out
+            return out
+        raise AttributeError(f"'RenderedImage' object has no attribute {name!r}")
 
     def to_pil(self):
         """The image as a ``PIL.Image.Image`` (8-bit RGB)."""
@@ -164,9 +202,12 @@ def _trace_grid(bodies, camera, t_obs, size, camera_velocity, camera_position):
     dcam, valid = pixel_directions(camera, size)
     d, k_cam = camera_to_lab(dcam, camera_velocity)
     flat = d.reshape(-1, 3)
-    ok = valid.ravel()
-    idx = np.flatnonzero(ok)
-    hits = trace(bodies, t_obs, flat[idx], camera_position)
+    if valid.all():
+        idx = np.arange(len(flat))
+        hits = trace(bodies, t_obs, flat, camera_position)
+    else:
+        idx = np.flatnonzero(valid.ravel())
+        hits = trace(bodies, t_obs, flat[idx], camera_position)
     return d, k_cam.ravel(), valid, idx, hits
 
 
@@ -251,41 +292,39 @@ def render(bodies, camera, t_obs, size=(256, 256), effects="all", supersample=1,
 
     def shade(d, k_cam, idx, hits):
         """Per ray with a hit: fields and XYZ."""
-        hm = hits.face >= 0
-        r = idx[hm]
-        s = hits.s[hm]
+        r = idx[hits.idx]
+        s = hits.s
         dd = d.reshape(-1, 3)[r]
         x_em = cpos + s[:, None] * dd
         t_em = t_obs - s
-        bi, fi, xp = hits.body[hm], hits.face[hm], hits.xp[hm]
+        bi, fi, xp = hits.body, hits.face, hits.xp
         normal = np.empty((len(r), 3))
         D = np.empty(len(r))
         for j, b in enumerate(bodies):
-            sel = bi == j
-            if sel.any():
-                normal[sel] = b.face_normals[fi[sel]]
-                D[sel] = doppler_at(b, xp[sel], t_em[sel], x_em[sel], dd[sel])
+            sel = bi == j if len(bodies) > 1 else slice(None)
+            normal[sel] = b.face_normals[fi[sel]]
+            D[sel] = doppler_at(b, xp[sel], t_em[sel], x_em[sel], dd[sel])
         D *= k_cam[r]
         xyz = _colours(bodies, bi, fi, xp, normal, D, doppler, searchlight)
-        return r, s, x_em, t_em, bi, fi, xp, normal, D, xyz
+        return r, x_em, t_em, bi, fi, xp, normal, D, xyz
 
     d, k_cam, valid, idx, hits = _trace_grid(bodies, cam, t_obs, (w, h), bc, cpos)
-    r, _, x_em, t_em, bi, fi, xp, normal, D, xyz = shade(d, k_cam, idx, hits)
+    r, x_em, t_em, bi, fi, xp, normal, D, xyz = shade(d, k_cam, idx, hits)
     n = w * h
     bg_lin = np.where(bg <= 0.04045, bg / 12.92, ((bg + 0.055) / 1.055) ** 2.4)
-
-    def full(shape, fill, dtype=float):
-        return np.full((n, *shape), fill, dtype=dtype)
-
-    XYZ = full((3,), 0.0)
-    XYZ[r] = xyz
-    bg_fit = _fit_to_display(bg_lin[None, :])
-    lin = np.tile(bg_fit, (n, 1))
-    rgb = np.tile(np.asarray(srgb_encode(bg_fit)), (n, 1))
+    bg_fit = _fit_to_display(bg_lin[None, :])[0]
+    fields = {"body": bi, "face": fi, "xp": xp, "normal": normal, "t_em": t_em,
+              "x_em": x_em, "doppler": D, "intensity": D**4 if searchlight else np.ones(len(r)),
+              "xyz": xyz}
     if k == 1:
+        rgb = np.empty((n, 3))
+        rgb[:] = srgb_encode(bg_fit)
         if len(r):
-            lin[r] = _fit_to_display(xyz_to_linear_srgb(xyz * expo))
-            rgb[r] = srgb_encode(lin[r])
+            lin_hit = _fit_to_display(xyz_to_linear_srgb(xyz * expo))
+            rgb[r] = srgb_encode(lin_hit)
+        else:
+            lin_hit = np.zeros((0, 3))
+        fields["linear"] = lin_hit
     else:
         d2, kc2, _, idx2, hits2 = _trace_grid(bodies, cam, t_obs, (k * w, k * h), bc, cpos)
         shaded = shade(d2, kc2, idx2, hits2)
@@ -295,37 +334,16 @@ def render(bodies, camera, t_obs, size=(256, 256), effects="all", supersample=1,
             sub[r2] = xyz_to_linear_srgb(xyz2 * expo)
         lin = _fit_to_display(sub.reshape(h, k, w, k, 3).mean(axis=(1, 3)).reshape(n, 3))
         rgb = np.asarray(srgb_encode(lin))
-    hit = full((), False, bool)
-    hit[r] = True
-    body = full((), -1, np.intp)
-    body[r] = bi
-    face = full((), -1, np.intp)
-    face[r] = fi
-    XP = full((3,), np.nan)
-    XP[r] = xp
-    NRM = full((3,), np.nan)
-    NRM[r] = normal
-    TEM = full((), np.nan)
-    TEM[r] = t_em
-    XEM = full((3,), np.nan)
-    XEM[r] = x_em
-    DOP = full((), np.nan)
-    DOP[r] = D
-    INT = full((), np.nan)
-    INT[r] = D**4 if searchlight else 1.0
-    direction = np.where(valid[..., None], d, np.nan)
-
-    def img(a, *shape):
-        a = a.reshape(h, w, *shape)
-        a.setflags(write=False)
-        return a
-
+        fields["linear_all"] = lin
+    rgb = rgb.reshape(h, w, 3)
+    rgb.setflags(write=False)
+    direction = d if valid.all() else np.where(valid[..., None], d, np.nan)
+    if direction.flags.writeable:
+        direction.setflags(write=False)
     return RenderedImage(
-        rgb=img(rgb, 3), hit=img(hit), body=img(body), face=img(face), xp=img(XP, 3),
-        normal=img(NRM, 3), t_em=img(TEM), x_em=img(XEM, 3), direction=img(direction, 3),
-        doppler=img(DOP), intensity=img(INT), xyz=img(XYZ, 3), linear=img(lin, 3),
-        camera=cam, t_obs=t_obs, size=(w, h), effects=_effects_name(doppler, searchlight),
-        exposure=expo, camera_velocity=bc, camera_position=cpos, supersample=k)
+        rgb, direction, r, fields, bg_fit, camera=cam, t_obs=t_obs, size=(w, h),
+        effects=_effects_name(doppler, searchlight), exposure=expo, camera_velocity=bc,
+        camera_position=cpos, supersample=k)
 
 
 class Triptych(list):

@@ -212,9 +212,10 @@ def _inside(u, v, tol=_TOL):
 
 @dataclass
 class Hits:
-    """The first hit of every ray: light-travel time ``s`` (inf: no hit), the body index
-    and face (-1: none) and the proper hit point ``xp`` (NaN: none)."""
+    """The first hit of the rays that meet a body: ray indices ``idx`` (ascending), the
+    light-travel time ``s``, the body index, the face and the proper hit point ``xp``."""
 
+    idx: np.ndarray
     s: np.ndarray
     body: np.ndarray
     face: np.ndarray
@@ -237,21 +238,69 @@ class _InertialTracer:
         self.nbr = _vertex_neighbours(F, len(V))
         self.body = body
 
-    def trace(self, origin, t_obs, d):
+    def _lab_cone(self, o):
+        """A cap of lab directions that contains every ray able to meet the bounding sphere.
+
+        In the rest frame those rays form the cone about ``centre - o`` of half-angle
+        arcsin(R/|centre - o|). Aberration maps circles on the sky to circles, so the cone
+        becomes a cap in the lab: the one through three of the mapped boundary directions
+        that contains the mapped axis. Returns (axis, cos_radius) or None (no culling).
+        """
         m = self.body.motion
-        n = len(d)
-        s_out = np.full(n, np.inf)
-        f_out = np.full(n, -1, dtype=np.intp)
-        xp_out = np.full((n, 3), np.nan)
-        o, e, e_len = rest_frame_rays(origin, t_obs, d, m.beta, m.a)
+        c = self.centre - o
+        dist = float(np.linalg.norm(c))
+        R = 1.05 * self.radius
+        if not dist > 2.0 * R:
+            return None
+        ax = c / dist
+        sin_t = R / dist
+        cos_t = np.sqrt(1.0 - sin_t * sin_t)
+        h = np.array([1.0, 0, 0]) if abs(ax[0]) < 0.8 else np.array([0, 1.0, 0])
+        e1 = np.cross(ax, h)
+        e1 /= np.linalg.norm(e1)
+        e2 = np.cross(ax, e1)
+        ang = np.array([0.0, 2.0 * np.pi / 3, 4.0 * np.pi / 3])
+        rest = np.vstack([ax, cos_t * ax + sin_t * (np.cos(ang)[:, None] * e1
+                                                    + np.sin(ang)[:, None] * e2)])
+        # rest-frame directions towards the source -> lab: the inverse boost (-beta)
+        _, lab, _ = rest_frame_rays(np.zeros(3), 0.0, rest, -m.beta, np.zeros(3))
+        p1, p2, p3 = lab[1:]
+        nrm = np.cross(p2 - p1, p3 - p1)
+        ln = np.linalg.norm(nrm)
+        if not ln > 1e-9:
+            return None
+        nrm /= ln
+        cr = float(nrm @ p1)
+        if nrm @ lab[0] < cr:
+            nrm, cr = -nrm, -cr
+        return nrm, cr - 1e-6
+
+    def trace(self, origin, t_obs, d):
+        """Compact first hits ``(idx, s, face, xp)`` of the lab rays ``d``."""
+        m = self.body.motion
+        o = rest_frame_rays(origin, t_obs, d[:0], m.beta, m.a)[0]
+        cone = self._lab_cone(o)
+        if cone is None:
+            return self._trace(origin, t_obs, d, o)
+        keep = np.flatnonzero(np.einsum("ij,j->i", d, cone[0]) >= cone[1])
+        idx, s_k, f_k, x_k = self._trace(origin, t_obs, d[keep], o)
+        return keep[idx], s_k, f_k, x_k
+
+    def _trace(self, origin, t_obs, d, o):
+        m = self.body.motion
+        none = (np.zeros(0, dtype=np.intp), np.zeros(0), np.zeros(0, dtype=np.intp),
+                np.zeros((0, 3)))
+        if not len(d):
+            return none
+        _, e, e_len = rest_frame_rays(origin, t_obs, d, m.beta, m.a)
         oc = o - self.centre
-        b = e @ oc
+        b = np.einsum("ij,j->i", e, oc)
         disc = b * b - (oc @ oc - self.radius**2)
         sq = np.sqrt(np.maximum(disc, 0.0))
         far = -b + sq
         cand = np.flatnonzero((disc > 0) & (far > 0))
         if not cand.size:
-            return s_out, f_out, xp_out
+            return none
         near = np.maximum(-b[cand] - sq[cand], 0.0)
         ec = e[cand]
         org = (oc + near[:, None] * ec).astype(np.float32)
@@ -260,7 +309,7 @@ class _InertialTracer:
         hit = prim >= 0
         rays = cand[hit]
         if not rays.size:
-            return s_out, f_out, xp_out
+            return none
         faces = self.face_ids[prim[hit]]
         E = e[rays]
         sig, u, v = _moller_trumbore(o, E, self.A[faces], self.B[faces], self.C[faces])
@@ -283,10 +332,7 @@ class _InertialTracer:
             sig[bad[found]] = best[found]
             good[bad[found]] = True
         rays, faces, sig = rays[good], faces[good], sig[good]
-        xp_out[rays] = o + sig[:, None] * e[rays]
-        s_out[rays] = sig / e_len[rays]
-        f_out[rays] = faces
-        return s_out, f_out, xp_out
+        return rays, sig / e_len[rays], faces, o + sig[:, None] * e[rays]
 
 
 def _aabb_pairs(lo, hi):
@@ -349,6 +395,11 @@ class _BornRigidTracer:
         with np.errstate(divide="ignore"):
             self.inv = 1.0 / (self.d00 * self.d11 - self.d01 * self.d01)
         self.nA = _dot(N, self.A)
+        # one row per triangle, gathered once per candidate pair
+        self.rec = np.ascontiguousarray(np.stack([
+            self.nG, self.nY, self.nZ, self.nA, self.Ag, self.Ay, self.Az,
+            self.E0g, self.E0y, self.E0z, self.E1g, self.E1y, self.E1z,
+            self.d00, self.d01, self.d11, self.inv]))             # (17, F)
         L = np.column_stack([P[:, 1], P[:, 2], self._lift(P)])
         edges = np.stack([np.linalg.norm(P[Fk[:, i]] - P[Fk[:, (i + 1) % 3]], axis=1)
                           for i in range(3)], axis=1)
@@ -375,6 +426,10 @@ class _BornRigidTracer:
         self.box_lo, self.box_hi = lo, hi
         self.glo, self.ghi = lo.min(axis=0), hi.max(axis=0)
         (self.ov_ptr, self.ov_idx), self.grid = _aabb_pairs(lo, hi)
+        # the listed prisms' boxes in list order, rounded outward to float32
+        lo32 = np.nextafter(lo.astype(np.float32), np.float32(-np.inf))
+        hi32 = np.nextafter(hi.astype(np.float32), np.float32(np.inf))
+        self.ov_box6 = np.concatenate([lo32, -hi32], axis=1)[self.ov_idx]
 
     def _lift(self, P):
         g = P[:, 0]
@@ -400,27 +455,28 @@ class _BornRigidTracer:
             s_end = np.full(len(d), -np.inf)
         h0 = (2 * g0 * (dx0 - v0 * t) - 2 * self.l_ref
               + al * ((dx0 - t) * (dx0 + t) - self.l_ref**2 + q0 @ q0)) / (2 * self.a_ref)
-        h1 = (2 * g0 * (dxr + v0) + 2 * al * (dx0 * dxr + t + dq @ q0)) / (2 * self.a_ref)
-        dqy, dqz = np.ascontiguousarray(dq[:, 0]), np.ascontiguousarray(dq[:, 1])
-        return dict(q0=q0, dq=dq, dqy=dqy, dqz=dqz, dq2=dqy * dqy + dqz * dqz, h0=h0, h1=h1,
-                    s_start=s_start, s_end=s_end, u0=u0, u1=u1,
-                    b0=self.nA - (self.nY * q0[0] + self.nZ * q0[1]))
+        h1 = (2 * g0 * (dxr + v0) + 2 * al * (dx0 * dxr + t + np.einsum("ij,j->i", dq, q0))) / (2 * self.a_ref)
+        dqy, dqz = dq[:, 0], dq[:, 1]
+        rec = np.stack([dqy, dqz, h1, s_start, s_end, u1, dqy * dqy + dqz * dqz])
+        return dict(q0=q0, dq=dq, h0=h0, h1=h1, s_start=s_start, s_end=s_end, u0=u0, u1=u1,
+                    rec=rec)
 
     def _solve(self, R, rays, tris):
         """Exact roots for pairs (ray, triangle): (s, g) of the first valid root or inf."""
         al, alp = self.al, self.alp
         q0y, q0z = R["q0"]
-        ng, ny, nz = self.nG[tris], self.nY[tris], self.nZ[tris]
-        dqy, dqz = R["dqy"][rays], R["dqz"][rays]
-        h1 = R["h1"][rays]
+        T = np.take(self.rec, tris, axis=1)            # rows contiguous
+        Q = np.take(R["rec"], rays, axis=1)
+        ng, ny, nz = T[0], T[1], T[2]
+        dqy, dqz, h1, s_lo, s_hi, u1, dq2 = Q
         b1 = ny * dqy + nz * dqz
-        b0 = R["b0"][tris]
+        b0 = T[3] - (ny * q0y + nz * q0z)
         den = b1 * b1 + ng * ng
         with np.errstate(divide="ignore", invalid="ignore"):
             f = b0 / den
         sc, gc = f * b1, f * ng
         Qy, Qz = q0y + sc * dqy, q0z + sc * dqz
-        a = alp * (b1 * b1 + ng * ng * R["dq2"][rays])
+        a = alp * (b1 * b1 + ng * ng * dq2)
         b = 2 * alp * (ng * (Qy * dqy + Qz * dqz) - b1 * gc) - b1 - h1 * ng
         c = gc + alp * (gc * gc + Qy * Qy + Qz * Qz) - (R["h0"] + h1 * sc)
         disc = b * b - 4 * a * c
@@ -428,9 +484,7 @@ class _BornRigidTracer:
             qq = -0.5 * (b + np.copysign(np.sqrt(np.maximum(disc, 0.0)), b))
             taus = (qq / a, c / qq)
         ok0 = (disc >= 0) & (den > 0)
-        s_lo, s_hi = R["s_start"][rays], R["s_end"][rays]
-        u1 = R["u1"][rays]
-        g0, y0, z0 = self.Ag[tris], self.Ay[tris], self.Az[tris]
+        g0, y0, z0 = T[4], T[5] - q0y, T[6] - q0z
         best_s = np.full(len(rays), np.inf)
         best_g = np.full(len(rays), np.nan)
         for tau in taus:
@@ -438,11 +492,11 @@ class _BornRigidTracer:
             g = gc - b1 * tau
             ok = ok0 & (s >= s_lo) & (s <= s_hi) & (self.a_ref + al * g > 0)
             ok &= (R["u0"] + u1 * s > 0) & (s < best_s)
-            pg, py, pz = g - g0, q0y + s * dqy - y0, q0z + s * dqz - z0
-            d20 = pg * self.E0g[tris] + py * self.E0y[tris] + pz * self.E0z[tris]
-            d21 = pg * self.E1g[tris] + py * self.E1y[tris] + pz * self.E1z[tris]
-            wb = (self.d11[tris] * d20 - self.d01[tris] * d21) * self.inv[tris]
-            wc = (self.d00[tris] * d21 - self.d01[tris] * d20) * self.inv[tris]
+            pg, py, pz = g - g0, s * dqy - y0, s * dqz - z0
+            d20 = pg * T[7] + py * T[8] + pz * T[9]
+            d21 = pg * T[10] + py * T[11] + pz * T[12]
+            wb = (T[15] * d20 - T[14] * d21) * T[16]
+            wc = (T[13] * d21 - T[14] * d20) * T[16]
             ok &= (wb >= -_TOL) & (wc >= -_TOL) & (wb + wc <= 1.0 + _TOL)
             best_s = np.where(ok, s, best_s)
             best_g = np.where(ok, g, best_g)
@@ -486,10 +540,10 @@ class _BornRigidTracer:
         return ent[ok], tri[ok]
 
     def trace(self, origin, t_obs, d, max_iter=48):
+        """Compact first hits ``(idx, s, face, xp)`` of the lab rays ``d``."""
         n = len(d)
-        s_out = np.full(n, np.inf)
-        f_out = np.full(n, -1, dtype=np.intp)
-        xp_out = np.full((n, 3), np.nan)
+        none = (np.zeros(0, dtype=np.intp), np.zeros(0), np.zeros(0, dtype=np.intp),
+                np.zeros((0, 3)))
         R = self._ray(np.asarray(origin, dtype=float), t_obs, d)
         Lo = np.concatenate([R["q0"], [R["h0"]]])
         W = np.column_stack([R["dq"], R["h1"]])
@@ -498,26 +552,29 @@ class _BornRigidTracer:
         s_hi = np.minimum(b_out, R["s_end"])
         act = np.flatnonzero(s_lo < s_hi)
         if not act.size:
-            return s_out, f_out, xp_out
+            return none
         best = np.full(n, np.inf)
         best_g = np.full(n, np.nan)
         best_f = np.full(n, -1, dtype=np.intp)
 
         def consider(rays, tris):
+            """Solve pairs (rays grouped: equal rays adjacent) and keep each ray's best."""
             if not len(rays):
                 return
             s, g = self._solve(R, rays, tris)
-            better = s < best[rays]
-            if not better.any():
+            better = np.flatnonzero(s < best[rays])
+            if not better.size:
                 return
             r, s, g, t = rays[better], s[better], g[better], tris[better]
-            # several candidates of one ray: keep the smallest s
-            order = np.lexsort((s, r))
-            r, s, g, t = r[order], s[order], g[order], t[order]
-            first = np.concatenate([[True], r[1:] != r[:-1]])
-            r, s, g, t = r[first], s[first], g[first], t[first]
-            upd = s < best[r]
-            best[r[upd]], best_g[r[upd]], best_f[r[upd]] = s[upd], g[upd], t[upd]
+            start = np.flatnonzero(np.concatenate([[True], r[1:] != r[:-1]]))
+            if len(start) < len(r):                   # several candidates of one ray
+                m = np.minimum.reduceat(s, start)
+                grp = np.repeat(np.arange(len(start)), np.diff(np.append(start, len(r))))
+                win = np.flatnonzero(s == m[grp])
+                keep = np.concatenate([[True], grp[win][1:] != grp[win][:-1]])
+                win = win[keep]
+                r, s, g, t = r[win], s[win], g[win], t[win]
+            best[r], best_g[r], best_f[r] = s, g, t
 
         # rays that start inside the prisms' box: the prisms around their start points
         inner = act[R["s_start"][act] > b_in[act]]
@@ -539,19 +596,43 @@ class _BornRigidTracer:
             org = Lo + cur[act, None] * W[act]
             dirs = W[act] / wn[act, None]
             dist = ((lim - cur[act]) * wn[act]).astype(np.float32)
-            prim = self.scene.run(org.astype(np.float32), dirs.astype(np.float32), dists=dist)
+            res = self.scene.run(org.astype(np.float32), dirs.astype(np.float32),
+                                 dists=dist, output=1)
+            prim = res["primID"]
             hit = prim >= 0
+            t_in = cur[act[hit]] + res["tfar"][hit] / wn[act[hit]]   # entry into P_T
             act = act[hit]
             if not act.size:
                 break
             ptri = prim[hit] // 8
             consider(act, self.face_ids[ptri])           # the prism hit first, then
-            ent, nb = _expand(self.ov_ptr, self.ov_idx, ptri)
-            ra = act[ent]
-            # ... the overlapping prisms whose box the ray enters before the best root
-            # so far (a root lies inside its prism, so none of the others can beat it)
-            ent_s, _ = self._box_clip(Lo, W[ra], self.box_lo[nb], self.box_hi[nb])
-            keep = (ent_s <= best[ra]) & (nb != ptri[ent])
+            # the prisms overlapping it (its list) that can hold an earlier root: where
+            # P_T's own root s_T exists, the ray segment [t_in, s_T] lies inside P_T and
+            # an earlier root of another prism lies on it, so only prisms whose box meets
+            # the segment's box compete; elsewhere, those whose box the ray enters before
+            # the best root so far (a root lies inside its prism)
+            own = np.isfinite(best[act]) & (best_f[act] == self.face_ids[ptri])
+            start = self.ov_ptr[ptri]
+            cnt = self.ov_ptr[ptri + 1] - start
+            csum = np.cumsum(cnt)
+            pos = np.arange(csum[-1]) + np.repeat(start - (csum - cnt), cnt)
+            nb = self.ov_idx[pos]
+            ra = np.repeat(act, cnt)
+            sa = np.maximum(t_in - self.mu / wn[act], cur[act])
+            p1 = Lo + sa[:, None] * W[act]
+            p2 = Lo + np.where(own, best[act], sa)[:, None] * W[act]
+            # box overlap as one comparison, in float32 with the margin mu outward:
+            # the prisms' (lo, -hi) (in list order) against the segments' (hi, -lo)
+            seg = np.concatenate([np.maximum(p1, p2) + self.mu,
+                                  -(np.minimum(p1, p2) - self.mu)], axis=1).astype(np.float32)
+            meet = np.all(self.ov_box6[pos] <= np.repeat(seg, cnt, axis=0), axis=1)
+            o_e = np.repeat(own, cnt)
+            keep = (nb != np.repeat(ptri, cnt)) & (meet | ~o_e)
+            if not o_e.all():
+                other = np.flatnonzero(keep & ~o_e)
+                ent_s, _ = self._box_clip(Lo, W[ra[other]], self.box_lo[nb[other]],
+                                          self.box_hi[nb[other]])
+                keep[other] = ent_s <= best[ra[other]]
             consider(ra[keep], self.face_ids[nb[keep]])
             _, s_x = self._box_clip(Lo, W[act], self.box_lo[ptri], self.box_hi[ptri])
             s_x = np.maximum(s_x, cur[act])
@@ -563,13 +644,9 @@ class _BornRigidTracer:
                 rr_ = act[k:k + 64]
                 rays = np.repeat(rr_, len(self.face_ids))
                 consider(rays, np.tile(self.face_ids, len(rr_)))
-        hitm = np.isfinite(best)
-        r = np.flatnonzero(hitm)
-        s_out[r] = best[r]
-        f_out[r] = best_f[r]
+        r = np.flatnonzero(np.isfinite(best))
         q = R["q0"] + best[r, None] * R["dq"][r]
-        xp_out[r] = np.column_stack([self.l_ref + best_g[r], q + self.qc])
-        return s_out, f_out, xp_out
+        return r, best[r], best_f[r], np.column_stack([self.l_ref + best_g[r], q + self.qc])
 
 
 class Body:
@@ -652,7 +729,8 @@ def trace(bodies, t_obs, directions, camera_position=(0.0, 0.0, 0.0)):
     Returns
     -------
     Hits
-        The latest emission (smallest ``s``) over all bodies, per ray.
+        For the rays that meet a body: the latest emission (smallest ``s``) over all
+        bodies.
 
     Examples
     --------
@@ -660,24 +738,25 @@ def trace(bodies, t_obs, directions, camera_position=(0.0, 0.0, 0.0)):
     >>> from relcourse import render as rr, shapes
     >>> b = rr.Body(shapes.cube(1.0, subdivisions=1), rc.Inertial([0, 0, 0], a=[0, 5, 0]))
     >>> h = rr.intersections.trace([b], 0.0, np.array([[0.0, 1.0, 0.0], [1.0, 0, 0]]))
-    >>> h.s, h.face >= 0                       # the near face at y = 4.5; the other misses
-    (array([4.5, inf]), array([ True, False]))
+    >>> h.idx, h.s                           # ray 0 meets the near face at y = 4.5
+    (array([0]), array([4.5]))
     """
     d = np.asarray(directions, dtype=float).reshape(-1, 3)
     origin = np.asarray(camera_position, dtype=float)
     n = len(d)
-    s = np.full(n, np.inf)
-    bi = np.full(n, -1, dtype=np.intp)
-    fi = np.full(n, -1, dtype=np.intp)
-    xp = np.full((n, 3), np.nan)
+    parts = []
     for k, body in enumerate(bodies):
         for a in range(0, n, _CHUNK):
-            sl = slice(a, a + _CHUNK)
-            sk, fk, xk = body.tracer.trace(origin, float(t_obs), d[sl])
-            win = sk < s[sl]
-            idx = np.flatnonzero(win) + a
-            s[idx], bi[idx], fi[idx], xp[idx] = sk[win], k, fk[win], xk[win]
-    return Hits(s=s, body=bi, face=fi, xp=xp)
+            i, sk, fk, xk = body.tracer.trace(origin, float(t_obs), d[a:a + _CHUNK])
+            parts.append((i + a, sk, np.full(len(i), k, dtype=np.intp), fk, xk))
+    if len(parts) == 1:
+        return Hits(*parts[0])
+    idx, s, bi, fi, xp = (np.concatenate(c) for c in zip(*parts, strict=True))
+    # the latest emission (smallest s) per ray wins
+    order = np.lexsort((s, idx))
+    idx, s, bi, fi, xp = idx[order], s[order], bi[order], fi[order], xp[order]
+    first = np.concatenate([[True], idx[1:] != idx[:-1]]) if len(idx) else np.zeros(0, bool)
+    return Hits(idx[first], s[first], bi[first], fi[first], xp[first])
 
 
 def doppler_at(body, xp, t_em, x_em, d):

@@ -260,7 +260,7 @@ class Reflectance(Emission):
         normal = np.asarray(normal, dtype=float).reshape(-1, 3)
         if self.light is None:
             return np.ones(len(normal))
-        c = np.maximum(normal @ self.light, 0.0)
+        c = np.maximum(np.einsum("ij,j->i", normal, self.light), 0.0)
         return self.ambient + (1.0 - self.ambient) * c
 
     def _weights(self, rgb):
@@ -306,7 +306,7 @@ class Blackbody(Emission):
         return f"Blackbody(T={self.T!r})"
 
     def _weights(self, rgb):
-        return (rgb @ _LUMA)[:, None]
+        return np.einsum("ij,j->i", rgb, _LUMA)[:, None]
 
     @functools.cached_property
     def _table(self):
@@ -347,7 +347,7 @@ class Monochromatic(Emission):
         return f"Monochromatic(wavelength_nm={self.wavelength_nm!r})"
 
     def _weights(self, rgb):
-        return (rgb @ _LUMA)[:, None]
+        return np.einsum("ij,j->i", rgb, _LUMA)[:, None]
 
     def _xyz_shifted(self, weights, D):
         peak = float(cie1931_cmfs(self.wavelength_nm)[1])

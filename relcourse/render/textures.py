@@ -113,8 +113,8 @@ def _sphere_angles(xp, centre, axis, meridian):
     m = m / np.linalg.norm(m)
     e = np.cross(a, m)
     r = xp - centre
-    z = r @ a
-    x, y = r @ m, r @ e
+    z = np.einsum("...j,j->...", r, a)
+    x, y = np.einsum("...j,j->...", r, m), np.einsum("...j,j->...", r, e)
     return np.arctan2(z, np.hypot(x, y)), np.arctan2(y, x)
 
 
