@@ -301,70 +301,92 @@ def test_doppler_searchlight_brightness_is_D_cubed_normalised():
 def _sphere_camera(**kw):
     s = shapes.sphere(radius=1.0, center=(0, 0, 0), n_theta=16, n_phi=24)
     m = rc.Inertial([0.8, 0, 0], a=[0, 5, 0])
+    kw.setdefault("size", (48, 40))
     return s, m, rcp.camera_image(s, m, 0.0, **kw)
 
 
-def test_camera_painter_order_far_to_near():
-    s, m, img = _sphere_camera()
-    assert len(img.polygons) == len(img.face_index) > 0
-    assert np.all(np.diff(img.depth) <= 0)
-    am = rc.apparent(s, m, 0.0)
-    dist = np.linalg.norm(am.vertices, axis=1)          # delay = distance (c = 1)
-    np.testing.assert_allclose(img.depth, dist[s.faces[img.face_index]].mean(axis=1),
-                               rtol=1e-13)
-    # the nearest face is drawn last, on top
-    assert img.depth[-1] == pytest.approx(dist[s.faces].mean(axis=1).min())
+@pytest.mark.parametrize("projection", ["angular", "pinhole"])
+def test_camera_image_is_the_ray_traced_image_on_a_degree_axis(projection):
+    from relcourse import render as rr
 
-
-def test_camera_angular_projection_of_apparent_vertices():
-    s, m, img = _sphere_camera()
-    am = rc.apparent(s, m, 0.0)
-    d = am.vertices / np.linalg.norm(am.vertices, axis=1, keepdims=True)
-    # equidistant projection written out: angle from the axis, azimuth in the image
-    f = img.direction / np.linalg.norm(img.direction)
-    r = np.cross(f, img.up)
-    r /= np.linalg.norm(r)
-    u = np.cross(r, f)
-    X, Y, Z = d @ r, d @ u, d @ f
-    psi = np.degrees(np.arctan2(np.hypot(X, Y), Z))
-    chi = np.arctan2(Y, X)
-    np.testing.assert_allclose(img.points, np.column_stack([psi * np.cos(chi),
-                                                             psi * np.sin(chi)]), atol=1e-9)
+    s, m, img = _sphere_camera(projection=projection)
+    ref = rr.render(rr.Body(s, m, texture=rr.latlong(9, 18)), img.camera, 0.0, size=(48, 40),
+                    effects="geometry", background=(16 / 255, 16 / 255, 20 / 255))
+    np.testing.assert_array_equal(img.rgb, ref.rgb)
+    assert img.image.hit.sum() > 30
+    # every hit pixel's direction lands in its own pixel cell of the drawn extent
+    x0, x1, y0, y1 = img.extent
+    assert x0 == -x1 and y0 == -y1 and (y1 - y0) / (x1 - x0) == pytest.approx(40 / 48)
+    ii, jj = np.nonzero(img.image.hit)
+    xy = img.to_axis(img.image.direction[ii, jj])
+    np.testing.assert_allclose(xy[:, 0], x0 + (jj + 0.5) * (x1 - x0) / 48, atol=1e-9)
+    np.testing.assert_allclose(xy[:, 1], y1 - (ii + 0.5) * (y1 - y0) / 40, atol=1e-9)
+    # the axis is in degrees: angular = the true angle from the view axis
+    if projection == "angular":
+        ang = np.degrees(rc.angular_separation(img.image.direction[ii, jj], img.direction))
+        np.testing.assert_allclose(np.hypot(xy[:, 0], xy[:, 1]), ang, atol=1e-9)
 
 
 def test_camera_silhouette_is_a_circle_of_the_right_size_at_rest():
     d, r = 5.0, 1.0
-    s = shapes.sphere(radius=r, n_theta=12, n_phi=16)
-    img = rcp.camera_image(s, rc.Inertial([0, 0, 0], a=[0, d, 0]), 0.0, silhouette=True)
+    s = shapes.sphere(radius=r, n_theta=24, n_phi=48)
+    img = rcp.camera_image(s, rc.Inertial([0, 0, 0], a=[0, d, 0]), 0.0, silhouette=True,
+                           size=(96, 96))
     axis, radius, _ = img.circle_fit
     assert radius == pytest.approx(np.arcsin(r / d), abs=1e-9)
     np.testing.assert_allclose(axis, [0, 1, 0], atol=1e-9)
     # the drawn circle has that angular radius about the view axis (angular projection)
     ring = np.hypot(img.circle[:, 0], img.circle[:, 1])
     np.testing.assert_allclose(ring, np.degrees(np.arcsin(r / d)), atol=1e-6)
+    # and the ray-traced outline sits on it, to a pixel
+    pix = (img.extent[1] - img.extent[0]) / 96
+    h = img.image.hit
+    ii, jj = np.nonzero(h & ~(np.roll(h, 1, 0) & np.roll(h, -1, 0) & np.roll(h, 1, 1)
+                              & np.roll(h, -1, 1)))
+    rr_ = np.hypot(*img.to_axis(img.image.direction[ii, jj]).T)
+    assert np.all(np.abs(rr_ - np.degrees(radius)) < 1.2 * pix)
     # moving: still a circle (Penrose; ERRATA row 11)
     _, _, moving = _sphere_camera(silhouette=True)
     assert moving.circle_fit[2] < 1e-9
 
 
-def test_camera_pinhole_doppler_and_backends():
-    s, m, img = _sphere_camera(projection="pinhole", doppler=True)
-    assert np.all(np.abs(img.polygons) <= 1.0)
-    am = rc.apparent(s, m, 0.0)
-    vcol = rc.wavelength_to_srgb(rc.received_wavelength(580.0, am.doppler))
-    np.testing.assert_allclose(img.colors, vcol[s.faces[img.face_index]].mean(axis=1))
-    f = rcp.camera_view(s, m, 0.0, projection="pinhole")
-    assert len(f.axes[0].collections[0].get_paths()) == len(img.polygons)
-    pf = rcp.camera_view(s, m, 0.0, backend="plotly")
+def test_camera_doppler_and_searchlight_flags_choose_the_effects():
+    from relcourse import render as rr
+
+    s, m, img = _sphere_camera(doppler=True, lambda_source=500.0)
+    assert img.effects == "doppler"
+    ref = rr.render(rr.Body(s, m, texture=rr.latlong(9, 18), emission=rr.Monochromatic(500.0)),
+                    img.camera, 0.0, size=(48, 40), effects="doppler",
+                    background=(16 / 255, 16 / 255, 20 / 255))
+    np.testing.assert_array_equal(img.rgb, ref.rgb)
+    _, _, both = _sphere_camera(doppler=True, searchlight=True)
+    assert both.effects == "all"
+    _, _, chk = _sphere_camera(effects="all", texture="checker")
+    h = chk.image.hit
+    np.testing.assert_allclose(chk.image.intensity[h], chk.image.doppler[h] ** 4)
+
+
+def test_camera_view_backends_and_errors():
+    s, m, img = _sphere_camera(projection="pinhole")
+    f = rcp.camera_view(s, m, 0.0, projection="pinhole", size=(48, 40))
+    ax = f.axes[0]
+    assert len(ax.images) == 1
+    np.testing.assert_allclose(ax.images[0].get_extent(), img.extent)
+    np.testing.assert_array_equal(ax.images[0].get_array(), img.rgb)
+    pf = rcp.camera_view(s, m, 0.0, backend="plotly", silhouette=True, size=(48, 40))
     assert isinstance(pf, go.Figure)
-    mesh = pf.data[0]
-    z = np.asarray(mesh.z, dtype=float)
-    assert np.all(np.diff(z[::3]) > 0)               # later faces above earlier ones
     assert [t.name for t in pf.data] == ["image", "edges", "silhouette", "fitted circle"]
+    pimg = rcp.camera_image(s, m, 0.0, silhouette=True, size=(48, 40))
+    assert len(pf.data[0].i) == 2 * int(pimg.image.hit.sum())   # two triangles per pixel
+    np.testing.assert_allclose(pf.data[2].x, pimg.silhouette[:, 0])
     with pytest.raises(ValueError, match="backend"):
         rcp.camera_view(s, m, 0.0, backend="svg")
     with pytest.raises(ValueError, match="projection"):
         rcp.camera_image(s, m, 0.0, projection="fisheye")
+    with pytest.raises(ValueError, match="faces"):
+        rcp.camera_image(shapes.line_segment([0, 4, 0], [1, 4, 0]), m, 0.0)
+    with pytest.raises(ValueError, match="texture"):
+        rcp.camera_image(s, m, 0.0, texture="marble")
 
 
 def test_camera_nothing_visible_is_a_clear_error():

@@ -455,7 +455,8 @@ class _BornRigidTracer:
             s_end = np.full(len(d), -np.inf)
         h0 = (2 * g0 * (dx0 - v0 * t) - 2 * self.l_ref
               + al * ((dx0 - t) * (dx0 + t) - self.l_ref**2 + q0 @ q0)) / (2 * self.a_ref)
-        h1 = (2 * g0 * (dxr + v0) + 2 * al * (dx0 * dxr + t + np.einsum("ij,j->i", dq, q0))) / (2 * self.a_ref)
+        dq_q0 = np.einsum("ij,j->i", dq, q0)
+        h1 = (2 * g0 * (dxr + v0) + 2 * al * (dx0 * dxr + t + dq_q0)) / (2 * self.a_ref)
         dqy, dqz = dq[:, 0], dq[:, 1]
         rec = np.stack([dqy, dqz, h1, s_start, s_end, u1, dqy * dqy + dqz * dqz])
         return dict(q0=q0, dq=dq, h0=h0, h1=h1, s_start=s_start, s_end=s_end, u0=u0, u1=u1,
