@@ -120,13 +120,14 @@ def _sphere_angles(xp, centre, axis, meridian):
 
 def latlong(n_lat=9, n_lon=18, colours=((0.10, 0.32, 0.70), (0.93, 0.86, 0.55)),
             centre=(0, 0, 0), axis=(0, 0, 1), meridian=(1, 0, 0), lines=(0.97, 0.97, 0.97),
-            line_width=0.06):
+            line_width=0.06, prime=None):
     r"""A globe's latitude-longitude grid for a sphere (about ``centre``, pole ``axis``).
 
     Bands of latitude :math:`180°/n_{lat}` and sectors of longitude :math:`360°/n_{lon}`
     alternate between the two ``colours``; the grid lines (parallels and meridians, a
     fraction ``line_width`` of a cell wide) are drawn in ``lines`` (None: no lines); the
-    equator and the prime meridian (towards ``meridian``) are drawn twice as wide.
+    equator and the prime meridian (towards ``meridian``) are drawn twice as wide, the
+    prime meridian in the colour ``prime`` if given.
 
     Examples
     --------
@@ -142,6 +143,7 @@ def latlong(n_lat=9, n_lon=18, colours=((0.10, 0.32, 0.70), (0.93, 0.86, 0.55)),
         raise ValueError(f"n_lat, n_lon: must be >= 1; got {n_lat}, {n_lon}")
     c0, c1 = (_rgb("colours", c) for c in colours)
     cl = None if lines is None else _rgb("lines", lines)
+    cp = cl if prime is None else _rgb("prime", prime)
     centre, axis, meridian = (_vec(n, v) for n, v in
                               (("centre", centre), ("axis", axis), ("meridian", meridian)))
     w = float(line_width)
@@ -152,12 +154,13 @@ def latlong(n_lat=9, n_lon=18, colours=((0.10, 0.32, 0.70), (0.93, 0.86, 0.55)),
         b = (lon + np.pi) / (2 * np.pi) * n_lon
         odd = ((np.floor(a) + np.floor(b)) % 2).astype(bool)
         out = np.where(odd[..., None], c1, c0)
-        if cl is not None:
+        if cl is not None or cp is not None:
             fa, fb = a - np.round(a), b - np.round(b)
             near = (np.abs(fa) < w / 2) | (np.abs(fb) < w / 2 * np.maximum(np.cos(lat), 0.2))
             eq = np.abs(lat) * n_lat / np.pi < w
             pm = (np.abs(lon) * n_lon / (2 * np.pi) < w) & (np.cos(lat) > 0.05)
-            out = np.where((near | eq | pm)[..., None], cl, out)
+            out = np.where((near | eq)[..., None], cl, out)
+            out = np.where(pm[..., None], cp, out)
         return out
 
     return _Texture(f"latlong({n_lat}, {n_lon})", fn)
