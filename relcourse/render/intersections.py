@@ -430,6 +430,44 @@ class _BornRigidTracer:
         lo32 = np.nextafter(lo.astype(np.float32), np.float32(-np.inf))
         hi32 = np.nextafter(hi.astype(np.float32), np.float32(np.inf))
         self.ov_box6 = np.concatenate([lo32, -hi32], axis=1)[self.ov_idx]
+        self._core_thresholds(tri[..., :2])
+
+    def _core_thresholds(self, Q):
+        """Per prism: barycentric coefficients of its (y, z) footprint and the threshold b_T.
+
+        ``lam_i(q) = a_i . q + c_i`` are the barycentric coordinates of the footprint
+        triangle. For every other listed prism N, lam_i^T at N's three (y, z) vertices
+        bounds lam_i^T over N's footprint (linear over a triangle), so
+        beta_TN = min_i max_v lam_i^T(v) bounds min_i lam_i^T over the overlap of the
+        two footprints. b_T = max_N beta_TN, plus the margin mu times max_i |grad lam_i|:
+        a ray point whose footprint has min_i lam_i^T > b_T lies in no other prism.
+        Degenerate footprints (triangles containing the lift direction) get b_T = inf.
+        """
+        n = len(Q)
+        A = np.empty((n, 3, 2))
+        c = np.empty((n, 3))
+        area2 = ((Q[:, 1, 0] - Q[:, 0, 0]) * (Q[:, 2, 1] - Q[:, 0, 1])
+                 - (Q[:, 1, 1] - Q[:, 0, 1]) * (Q[:, 2, 0] - Q[:, 0, 0]))
+        scale = float(np.max(np.abs(Q))) + 1e-300
+        bad = np.abs(area2) <= 1e-9 * scale * scale
+        safe = np.where(bad, 1.0, area2)
+        for i in range(3):
+            j, k = (i + 1) % 3, (i + 2) % 3
+            e = Q[:, k] - Q[:, j]                   # lam_i = cross(e, q - Q_j) / area2
+            A[:, i, 0] = -e[:, 1] / safe
+            A[:, i, 1] = e[:, 0] / safe
+            c[:, i] = -(A[:, i, 0] * Q[:, j, 0] + A[:, i, 1] * Q[:, j, 1])
+        grad = np.sqrt((A**2).sum(axis=2)).max(axis=1)
+        rows = np.repeat(np.arange(n), np.diff(self.ov_ptr))
+        other = self.ov_idx != rows
+        t, nb = rows[other], self.ov_idx[other]
+        lam = np.einsum("pik,pvk->piv", A[t], Q[nb]) + c[t][:, :, None]   # (pairs, i, v)
+        beta = lam.max(axis=2).min(axis=1)
+        b = np.full(n, -np.inf)
+        np.maximum.at(b, t, beta)
+        b = b + self.mu * grad * 1.001
+        b[bad] = np.inf
+        self.core_A, self.core_c, self.core_b = A, c, b
 
     def _lift(self, P):
         g = P[:, 0]
@@ -613,13 +651,29 @@ class _BornRigidTracer:
             # the segment's box compete; elsewhere, those whose box the ray enters before
             # the best root so far (a root lies inside its prism)
             own = np.isfinite(best[act]) & (best_f[act] == self.face_ids[ptri])
+            sa = np.maximum(t_in - self.mu / wn[act], cur[act])
+            # a root of P_T whose ray segment [t_in, s_T] stays in the core of P_T's
+            # footprint (min barycentric > b_T at both ends; it is concave) is first
+            if own.any():
+                o = np.flatnonzero(own)
+                At, ct, bt = self.core_A[ptri[o]], self.core_c[ptri[o]], self.core_b[ptri[o]]
+                deep = np.ones(len(o), dtype=bool)
+                for sv in (sa[o], best[act[o]]):
+                    q = Lo[:2] + sv[:, None] * W[act[o], :2]
+                    lam = np.einsum("nik,nk->ni", At, q) + ct
+                    deep &= lam.min(axis=1) > bt
+                done_deep = np.zeros(len(act), dtype=bool)
+                done_deep[o[deep]] = True
+                keep_r = ~done_deep
+                act, ptri, own, sa = act[keep_r], ptri[keep_r], own[keep_r], sa[keep_r]
+                if not act.size:
+                    break
             start = self.ov_ptr[ptri]
             cnt = self.ov_ptr[ptri + 1] - start
             csum = np.cumsum(cnt)
             pos = np.arange(csum[-1]) + np.repeat(start - (csum - cnt), cnt)
             nb = self.ov_idx[pos]
             ra = np.repeat(act, cnt)
-            sa = np.maximum(t_in - self.mu / wn[act], cur[act])
             p1 = Lo + sa[:, None] * W[act]
             p2 = Lo + np.where(own, best[act], sa)[:, None] * W[act]
             # box overlap as one comparison, in float32 with the margin mu outward:
