@@ -127,12 +127,15 @@ def main(argv=None):
     img = None
     tracemalloc.start()
     img = rr.render(inertial, cam, 5.0, size=mem)
-    _ = img.rgb
+    fields = [getattr(img, f) for f in ("rgb", "hit", "body", "face", "xp", "normal", "t_em",
+                                        "x_em", "direction", "doppler", "intensity", "xyz",
+                                        "linear")]
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     res["memory_1024_mb"] = peak / 2**20
     print(f"  memory at {mem[0]} x {mem[1]}: peak {peak / 2**20:.0f} MB allocated by one "
-          f"render (tracemalloc); goal <= 1024 MB")
+          f"render with every pixel field read (tracemalloc); goal <= 1024 MB")
+    del fields
     del img
 
     sys.path.insert(0, str(HERE))
