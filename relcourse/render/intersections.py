@@ -83,6 +83,8 @@ becomes linear and the prisms flat: the inertial ray cast.
 
 __all__ = ["Body", "Hits", "doppler_at", "trace"]
 
+import copy
+import hashlib
 from dataclasses import dataclass
 
 import numpy as np
@@ -95,6 +97,7 @@ from .textures import ImageTexture, solid
 
 _TOL = 1e-12          # barycentric tolerance of the float64 inside-triangle tests
 _CHUNK = 1 << 18      # rays per batch (memory stays bounded at any image size)
+_TRACERS = {}         # BVHs by mesh (and alpha), least recently used first
 
 
 def _embree():
@@ -236,7 +239,10 @@ class _InertialTracer:
                      indices=F[keep].astype(np.int32))
         self.A, self.B, self.C = V[F[:, 0]], V[F[:, 1]], V[F[:, 2]]
         self.nbr = _vertex_neighbours(F, len(V))
-        self.body = body
+        self._set_motion(body.motion)
+
+    def _set_motion(self, motion):
+        self.motion = motion
 
     def _lab_cone(self, o):
         """A cap of lab directions that contains every ray able to meet the bounding sphere.
@@ -246,7 +252,7 @@ class _InertialTracer:
         becomes a cap in the lab: the one through three of the mapped boundary directions
         that contains the mapped axis. Returns (axis, cos_radius) or None (no culling).
         """
-        m = self.body.motion
+        m = self.motion
         c = self.centre - o
         dist = float(np.linalg.norm(c))
         R = 1.05 * self.radius
@@ -277,7 +283,7 @@ class _InertialTracer:
 
     def trace(self, origin, t_obs, d):
         """Compact first hits ``(idx, s, face, xp)`` of the lab rays ``d``."""
-        m = self.body.motion
+        m = self.motion
         o = rest_frame_rays(origin, t_obs, d[:0], m.beta, m.a)[0]
         cone = self._lab_cone(o)
         if cone is None:
@@ -287,7 +293,7 @@ class _InertialTracer:
         return keep[idx], s_k, f_k, x_k
 
     def _trace(self, origin, t_obs, d, o):
-        m = self.body.motion
+        m = self.motion
         none = (np.zeros(0, dtype=np.intp), np.zeros(0), np.zeros(0, dtype=np.intp),
                 np.zeros((0, 3)))
         if not len(d):
@@ -371,10 +377,7 @@ class _BornRigidTracer:
         m = body.motion
         V, F = body.vertices, body.faces
         self.al = al = m.alpha
-        self.v0 = m.v0
-        self.g0 = m.gamma0
-        self.u0 = m.gamma0 * m.v0
-        self.x0 = np.asarray(m.x0, dtype=float)
+        self._set_motion(m)
         c = 0.5 * (V.min(axis=0) + V.max(axis=0))
         self.l_ref, self.qc = float(c[0]), c[1:].copy()
         self.a_ref = 1.0 + al * self.l_ref
@@ -468,6 +471,13 @@ class _BornRigidTracer:
         b = b + self.mu * grad * 1.001
         b[bad] = np.inf
         self.core_A, self.core_c, self.core_b = A, c, b
+
+    def _set_motion(self, m):
+        """The motion's v0 and x0 (the geometry depends on alpha only)."""
+        self.v0 = m.v0
+        self.g0 = m.gamma0
+        self.u0 = m.gamma0 * m.v0
+        self.x0 = np.asarray(m.x0, dtype=float)
 
     def _lift(self, P):
         g = P[:, 0]
@@ -771,10 +781,23 @@ class Body:
 
     @property
     def tracer(self):
-        """The body's BVH (built on first use and kept)."""
+        """The body's BVH: built on first use, and shared by every body with the same mesh
+        (inertial) or the same mesh and alpha (Born-rigid): a widget or an animation that
+        makes a new Body per frame does not rebuild it."""
         if self._tracer is None:
-            self._tracer = (_InertialTracer(self) if isinstance(self.motion, Inertial)
-                            else _BornRigidTracer(self))
+            inertial = isinstance(self.motion, Inertial)
+            h = hashlib.sha1(self.vertices.tobytes())
+            h.update(self.faces.tobytes())
+            key = (inertial, h.hexdigest(), None if inertial else self.motion.alpha)
+            base = _TRACERS.pop(key, None)
+            if base is None:
+                base = _InertialTracer(self) if inertial else _BornRigidTracer(self)
+            _TRACERS[key] = base                      # most recently used last
+            while len(_TRACERS) > 8:
+                _TRACERS.pop(next(iter(_TRACERS)))
+            tracer = copy.copy(base)                  # shares the BVH and the lists
+            tracer._set_motion(self.motion)
+            self._tracer = tracer
         return self._tracer
 
 

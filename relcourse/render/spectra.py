@@ -157,6 +157,26 @@ def _lookup(table, D):
     return table[i] * (1.0 - f) + table[i + 1] * f
 
 
+@functools.cache
+def _reflectance_table():
+    norm = float(np.sum(_cmf()[:, 1] * _d65(_WL)))     # Y of the white reflector
+
+    def spectrum(nm):
+        return _basis(nm) * (_d65(nm) / norm)[..., None]
+
+    return _tabulate(spectrum)
+
+
+@functools.lru_cache(maxsize=32)
+def _blackbody_table(T):
+    norm = float(np.sum(_cmf()[:, 1] * planck(_WL, T)))
+
+    def spectrum(nm):
+        return (planck(nm, T) / norm)[..., None]
+
+    return _tabulate(spectrum)
+
+
 class Emission:
     """Base class of the rest-frame emissions (see the module docstring).
 
@@ -167,7 +187,7 @@ class Emission:
     def _weights(self, rgb):  # pragma: no cover - abstract
         raise NotImplementedError
 
-    @functools.cached_property
+    @property
     def _table(self):  # pragma: no cover - abstract
         raise NotImplementedError
 
@@ -266,15 +286,9 @@ class Reflectance(Emission):
     def _weights(self, rgb):
         return rgb
 
-    @functools.cached_property
+    @property
     def _table(self):
-        wl = _WL
-        norm = float(np.sum(_cmf()[:, 1] * _d65(wl)))     # Y of the white reflector
-
-        def spectrum(nm):
-            return _basis(nm) * (_d65(nm) / norm)[..., None]
-
-        return _tabulate(spectrum)
+        return _reflectance_table()
 
 
 class Blackbody(Emission):
@@ -308,14 +322,9 @@ class Blackbody(Emission):
     def _weights(self, rgb):
         return np.einsum("ij,j->i", rgb, _LUMA)[:, None]
 
-    @functools.cached_property
+    @property
     def _table(self):
-        norm = float(np.sum(_cmf()[:, 1] * planck(_WL, self.T)))
-
-        def spectrum(nm):
-            return (planck(nm, self.T) / norm)[..., None]
-
-        return _tabulate(spectrum)
+        return _blackbody_table(self.T)
 
 
 class Monochromatic(Emission):
