@@ -166,7 +166,7 @@ def test_born_rigid_sphere_every_pixel_exact_and_no_hit_missed():
         np.testing.assert_allclose(img.t_obs - img.t_em[h], s_ref[h], rtol=1e-5)
 
 
-def test_born_rigid_cube_exact_through_horizon_and_inside_the_lifted_box():
+def test_born_rigid_cube_exact_after_the_visibility_horizon():
     # a cube accelerating away from rest right in front of the camera
     m = rc.BornRigid(0.8, v0=0.0, x0=[2.0, 0.0, 0.0])
     body = rr.Body(CUBE, m, texture=rr.checker(0.25))
@@ -178,6 +178,22 @@ def test_born_rigid_cube_exact_through_horizon_and_inside_the_lifted_box():
     check_exact(img, body, min_hits=40)
     s_ref, _ = born_reference(img, body)
     np.testing.assert_array_equal(img.hit, np.isfinite(s_ref))
+
+
+@pytest.mark.parametrize("motion", [rc.Inertial([0.6, 0.1, 0], a=[0.1, 0.2, 0.0]),
+                                    rc.BornRigid(0.2, v0=0.3, x0=[0.1, 0.2, 0.0])],
+                         ids=["inertial", "born-rigid"])
+def test_a_camera_inside_a_body_sees_its_inner_walls_everywhere(motion):
+    body = rr.Body(shapes.cube(4.0, subdivisions=2), motion)
+    img = rr.render(body, rr.AngularCamera([1, 0, 0], fov_deg=360), 0.0, size=(24, 24))
+    valid = np.isfinite(img.direction[..., 0])       # all-sky: the corners have no ray
+    assert 0.6 < valid.mean() < 0.9
+    np.testing.assert_array_equal(img.hit, valid)
+    check_exact(img, body)
+    ref = (inertial_reference if isinstance(motion, rc.Inertial) else born_reference)
+    s_ref, _ = ref(img, body)
+    np.testing.assert_array_equal(np.isfinite(s_ref), img.hit)
+    np.testing.assert_allclose(img.t_obs - img.t_em[img.hit], s_ref[img.hit], rtol=1e-5)
 
 
 def test_several_bodies_latest_emission_wins():

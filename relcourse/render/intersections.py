@@ -90,6 +90,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..born_rigid import BornRigid
+from ..kinematics import one_minus_beta_squared
 from ..motion import Inertial
 from .camera_rays import rest_frame_rays
 from .spectra import Reflectance, _check_emission
@@ -851,7 +852,7 @@ def doppler_at(body, xp, t_em, x_em, d):
     m = body.motion
     if isinstance(m, Inertial):
         v = np.broadcast_to(m.beta, d.shape)
-        inv_g2 = np.full(len(d), m.one_minus_beta_sq)
+        inv_g2 = np.full(len(d), float(one_minus_beta_squared(m.beta)))
     else:
         X = m.alpha * (x_em[:, 0] - m.x0[0]) + m.gamma0
         vx = (m.alpha * t_em + m.gamma0 * m.v0) / X
