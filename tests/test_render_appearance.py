@@ -136,3 +136,26 @@ def test_image_result_saves_and_converts(tmp_path):
     with pytest.raises(AttributeError):
         img.rgb = None                                   # a frozen result
     assert not img.rgb.flags.writeable
+
+
+def test_image_texture_uses_a_trimesh_meshs_uvs():
+    import trimesh
+
+    # a square facing the camera (normal -y), u across, v up; the image: left red, right blue
+    V = np.array([[-1, 0, -1], [1, 0, -1], [1, 0, 1], [-1, 0, 1]], dtype=float)
+    F = np.array([[0, 1, 2], [0, 2, 3]])
+    uv = np.array([[0, 0], [1, 0], [1, 1], [0, 1]], dtype=float)
+    pic = np.zeros((4, 8, 3))
+    pic[:, :4] = (1, 0, 0)
+    pic[:, 4:] = (0, 0, 1)
+    mesh = trimesh.Trimesh(V, F, visual=trimesh.visual.TextureVisuals(uv=uv), process=False)
+    body = rr.Body(mesh, rc.Inertial([0, 0, 0], a=[0, 4, 0]), texture=rr.image_texture(pic))
+    img = rr.render(body, rc.PinholeCamera([0, 1, 0], fov_deg=40), 0.0, size=(40, 20),
+                    effects="geometry")
+    h = img.hit
+    assert h.sum() > 100
+    lin = img.linear
+    left = h & (img.xp[..., 0] < -0.1)
+    right = h & (img.xp[..., 0] > 0.1)
+    assert np.all(lin[left][:, 0] > 0.9) and np.all(lin[left][:, 2] < 0.05)
+    assert np.all(lin[right][:, 2] > 0.9) and np.all(lin[right][:, 0] < 0.05)
