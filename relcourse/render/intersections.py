@@ -468,7 +468,9 @@ class _BornRigidTracer:
         lam = np.einsum("pik,pvk->piv", A[t], Q[nb]) + c[t][:, :, None]   # (pairs, i, v)
         beta = lam.max(axis=2).min(axis=1)
         b = np.full(n, -np.inf)
-        np.maximum.at(b, t, beta)
+        if len(t):                                   # rows of the CSR lists are sorted
+            start = np.flatnonzero(np.concatenate([[True], t[1:] != t[:-1]]))
+            b[t[start]] = np.maximum.reduceat(beta, start)
         b = b + self.mu * grad * 1.001
         b[bad] = np.inf
         self.core_A, self.core_c, self.core_b = A, c, b
