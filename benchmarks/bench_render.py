@@ -147,16 +147,18 @@ def main(argv=None):
     pcam = rc.PinholeCamera([0, 1, 0], up=[0, 0, 1], fov_deg=peer.FOV_DEG)
     psize = (48, 48) if q else (512, 512)
     rr.render(cube, pcam, peer.T_OBS, size=psize)
-    t_rr, _, _ = timings(lambda: rr.render(cube, pcam, peer.T_OBS, size=psize,
-                                           effects="geometry"), reps)
-    t = time.perf_counter()
+    t_rr, _, c_rr = timings(lambda: rr.render(cube, pcam, peer.T_OBS, size=psize,
+                                              effects="geometry"), reps)
+    t, c = time.perf_counter(), time.process_time()
     peer.render(*psize)
-    t_peer = time.perf_counter() - t
+    t_peer, c_peer = time.perf_counter() - t, time.process_time() - c
     res["peer_s"], res["peer_rr_s"] = t_peer, t_rr
     res["speedup_over_peer"] = t_peer / t_rr
+    res["speedup_over_peer_cpu"] = c_peer / c_rr
     print(f"peer (per-pixel Python ray tracer, checkered cube at 0.9c, {psize[0]} x "
-          f"{psize[1]}): {t_peer:.2f} s; relcourse.render {t_rr * 1e3:.1f} ms: "
-          f"{t_peer / t_rr:.0f} x faster; goal >= 300 x")
+          f"{psize[1]}): {t_peer:.2f} s (CPU {c_peer:.2f} s); relcourse.render "
+          f"{t_rr * 1e3:.1f} ms (CPU {c_rr * 1e3:.1f} ms): {t_peer / t_rr:.0f} x faster by the "
+          f"clock, {c_peer / c_rr:.0f} x by CPU time; goal >= 300 x")
     print(f"load average {load():.2f} at the end")
     if args.json:
         pathlib.Path(args.json).write_text(json.dumps(res, indent=2))
