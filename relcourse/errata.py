@@ -26,6 +26,7 @@ __all__ = [
     "FAIL_ROWS",
     "ChecklistRow",
     "Comparison",
+    "checklist",
     "compare",
     "corrected_doppler_factor",
     "corrected_eq11",
@@ -40,7 +41,6 @@ __all__ = [
     "corrected_kappa0",
     "corrected_translated_axis",
     "corrected_visibility_threshold",
-    "checklist",
     "format_checklist",
     "format_table",
     "printed_doppler_factor",
@@ -1369,10 +1369,10 @@ def format_checklist(rows=None):
     Examples
     --------
     >>> from relcourse import errata
-    >>> print(errata.format_checklist(errata.checklist()[4:5]))
+    >>> print(errata.format_checklist(errata.checklist()[5:6]))
     | # | label | topic | verdict | finding |
     |---|---|---|---|---|
-    | 5 | (11) | image of a point crossing the origin | FAIL (domain) | beta t_obs/(1 + beta) holds only after the crossing (t_obs >= 0); in general beta t_obs/(1 + beta sgn t_obs), as eq. (24) says |
+    | 6 | (12) | apparent position along x | FAIL (typo) | a factor beta is missing: ...
     """
     rows = checklist() if rows is None else rows
     out = ["| # | label | topic | verdict | finding |", "|---|---|---|---|---|"]
