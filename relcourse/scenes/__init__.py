@@ -17,16 +17,30 @@ floats and ``extra`` a read-only mapping of tuples, copied from what the caller 
 
 Where the paper's parameters contradict its own text or the physics, the scene's
 ``note`` says what is used and why (the book's errata page lists the paper's errors).
+
+Besides the paper's figures, the ray-traced camera scenes (``terrell_cube``,
+``terrell_globe``, ``street_flight``, ``rocket_horizon``) carry what a camera image needs:
+a surface pattern (``extra["texture"]``), a lighting (``extra["emission"]``) and, for a
+scene of several bodies, the others in :attr:`Scene.bodies`. These are plain data
+(a ``kind`` and the keyword arguments of the matching :mod:`relcourse.render` function),
+so the scenes do not depend on the renderer:
+
+>>> s = scenes.get("terrell_cube")
+>>> s.extra["texture"]["kind"], s.extra["texture"]["period"]
+('checker', 0.25)
+>>> len(scenes.get("street_flight").all_bodies()) > 1
+True
 """
 
-__all__ = ["FrozenMapping", "Scene", "close_matches", "get", "names", "register", "summary"]
+__all__ = ["EMISSION_KINDS", "TEXTURE_KINDS", "FrozenMapping", "Scene", "SceneBody",
+           "close_matches", "get", "names", "register", "summary"]
 
 import difflib
 import math
 import numbers
 import re
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -35,6 +49,12 @@ from ..motion import Motion
 
 _REGISTRY: dict[str, "Scene"] = {}
 VIEWS = ("shape", "camera", "doppler", "lightcone", "minkowski", "curve")
+#: ``kind`` of a texture description: the name of the :mod:`relcourse.render` function
+#: that makes it (the other keys are its keyword arguments).
+TEXTURE_KINDS = ("checker", "latlong", "solid")
+#: ``kind`` of an emission description: :class:`relcourse.render.Reflectance`,
+#: ``Blackbody`` or ``Monochromatic`` (the other keys are its keyword arguments).
+EMISSION_KINDS = ("reflectance", "blackbody", "monochromatic")
 
 
 class FrozenMapping(Mapping):
@@ -113,6 +133,65 @@ def _times(t_obs):
     return tuple(out)
 
 
+def _description(name, value, kinds):
+    """A texture or emission description: a mapping with a known ``kind`` (frozen)."""
+    if not isinstance(value, Mapping):
+        raise ValueError(f"{name}: must be a mapping with a 'kind'; got {type(value).__name__}")
+    value = FrozenMapping(value)
+    if value.get("kind") not in kinds:
+        raise ValueError(f"{name}: 'kind' must be one of {kinds}; got {value.get('kind')!r}")
+    return value
+
+
+@dataclass(frozen=True)
+class SceneBody:
+    """One body of a scene with several (an immutable value): see :attr:`Scene.bodies`.
+
+    Attributes
+    ----------
+    body : callable
+        ``body() -> Mesh``: the body's rest-frame mesh (proper offsets).
+    motion : relcourse.Motion
+    texture : FrozenMapping or None
+        Its surface pattern: ``{"kind": k, **kwargs}`` with ``k`` in
+        :data:`TEXTURE_KINDS`, drawn as ``relcourse.render.<k>(**kwargs)``; None: the
+        scene's ``extra["texture"]``.
+    name : str
+
+    Examples
+    --------
+    >>> import relcourse as rc
+    >>> from relcourse import shapes
+    >>> b = SceneBody(shapes.cube, rc.Inertial([0, 0, 0], a=[2, 1, 0]),
+    ...               texture={"kind": "checker", "period": 0.5})
+    >>> b.texture
+    FrozenMapping({'kind': 'checker', 'period': 0.5})
+    >>> b.mesh().n_faces > 0
+    True
+    """
+
+    body: Any
+    motion: Any
+    texture: Any = None
+    name: str = ""
+
+    def __post_init__(self):
+        if not callable(self.body):
+            raise ValueError("body: must be a callable returning the body's Mesh")
+        if not isinstance(self.motion, Motion):
+            raise ValueError(f"motion: must be a relcourse Motion; got "
+                             f"{type(self.motion).__name__}")
+        if self.texture is not None:
+            object.__setattr__(self, "texture",
+                               _description("texture", self.texture, TEXTURE_KINDS))
+        if not isinstance(self.name, str):
+            raise ValueError(f"name: must be a str; got {type(self.name).__name__}")
+
+    def mesh(self):
+        """The body's rest-frame mesh (a new object on every call)."""
+        return self.body()
+
+
 @dataclass(frozen=True)
 class Scene:
     """One scenario of the paper (an immutable value).
@@ -137,7 +216,14 @@ class Scene:
         What differs from the paper's printed text, and why.
     extra : FrozenMapping
         Anything else the figure needs (source wavelength, camera direction, ...), as a
-        read-only copy (lists and arrays become tuples).
+        read-only copy (lists and arrays become tuples). ``extra["texture"]`` and
+        ``extra["emission"]``, when given, describe the main body's surface for the
+        camera (``{"kind": ..., **kwargs}``, see :data:`TEXTURE_KINDS` and
+        :data:`EMISSION_KINDS`).
+    bodies : tuple of SceneBody
+        The other bodies of a scene with several (default none): the camera sees
+        :meth:`all_bodies`, the main one (``body``, ``motion``) first. The views that
+        draw one body (shape, light cone, ...) draw the main one.
 
     Raises
     ------
@@ -165,6 +251,7 @@ class Scene:
     view: str = "shape"
     note: str = ""
     extra: Mapping = field(default_factory=FrozenMapping)
+    bodies: tuple = ()
 
     def __post_init__(self):
         for key in ("name", "figure", "title", "note"):
@@ -183,10 +270,33 @@ class Scene:
             raise ValueError(f"extra: must be a mapping; got {type(self.extra).__name__}")
         object.__setattr__(self, "t_obs", _times(self.t_obs))
         object.__setattr__(self, "extra", FrozenMapping(self.extra))
+        for key, kinds in (("texture", TEXTURE_KINDS), ("emission", EMISSION_KINDS)):
+            if key in self.extra:
+                _description(f"extra[{key!r}]", self.extra[key], kinds)
+        if isinstance(self.bodies, SceneBody) or not isinstance(self.bodies, tuple | list):
+            raise ValueError("bodies: must be a tuple of SceneBody")
+        bodies = tuple(self.bodies)
+        bad = [type(b).__name__ for b in bodies if not isinstance(b, SceneBody)]
+        if bad:
+            raise ValueError(f"bodies: must be a tuple of SceneBody; got a {bad[0]}")
+        object.__setattr__(self, "bodies", bodies)
 
     def mesh(self):
         """The body's rest-frame mesh (a new object on every call)."""
         return self.body()
+
+    def all_bodies(self):
+        """Every body the camera sees: the main one (with ``extra["texture"]``), then
+        :attr:`bodies`.
+
+        Returns
+        -------
+        tuple of SceneBody
+        """
+        tex = self.extra.get("texture")
+        main = SceneBody(self.body, self.motion, texture=tex, name=self.name)
+        return (main, *(b if b.texture is not None or tex is None else replace(b, texture=tex)
+                        for b in self.bodies))
 
 
 def register(scene):
@@ -202,7 +312,7 @@ def register(scene):
 def _load():
     # The preset modules register themselves on import; import lazily so that
     # ``relcourse.scenes`` stays cheap and free of import-order effects.
-    from . import accelerated, inertial  # noqa: F401
+    from . import accelerated, camera, inertial  # noqa: F401
 
 
 def names():
