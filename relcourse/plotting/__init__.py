@@ -5,6 +5,7 @@ __all__ = [
     "apparent_length_curve",
     "apparent_speed_curve",
     "book_mode",
+    "camera_frames",
     "camera_image",
     "camera_view",
     "doppler_colors",
@@ -21,7 +22,7 @@ __all__ = [
 ]
 
 from .animation import animate, iter_frames, render_frames, snapshot_drawer
-from .camera import camera_image, camera_view
+from .camera import camera_frames, camera_image, camera_view
 from .curves import apparent_length_curve, apparent_speed_curve, wavelength_curve
 from .doppler_map import doppler_colors, doppler_map
 from .lightcone import lightcone_diagram

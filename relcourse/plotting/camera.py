@@ -13,7 +13,22 @@ axis, :math:`(x, y) = \psi(\cos\chi, \sin\chi)`; for the pinhole camera the imag
 coordinates :math:`(X/Z, Y/Z)` in units of 1/57.3, i.e. degrees near the centre.
 """
 
-__all__ = ["CameraImage", "camera_image", "camera_layout", "camera_traces", "camera_view"]
+__all__ = [
+    "TEXTURES",
+    "CameraImage",
+    "camera_figure",
+    "camera_frames",
+    "camera_image",
+    "camera_layout",
+    "camera_panels",
+    "camera_traces",
+    "camera_view",
+    "frame_extent",
+    "label_frame",
+    "scene_bodies",
+    "scene_cameras",
+    "write_frames",
+]
 
 from dataclasses import dataclass
 
@@ -465,3 +480,453 @@ def camera_layout(img, title):
         },
         "margin": {"l": 0, "r": 0, "t": 40, "b": 0},
     }
+
+
+# ------------------------------------------------------------ scenes: frames and films
+#: The textures ``texture=`` names (sized to each body: see :func:`camera_image`).
+TEXTURES = ("checker", "latlong", "solid")
+
+
+def _description_to(kind_map, spec, what):
+    kw = {k: v for k, v in spec.items() if k != "kind"}
+    try:
+        return kind_map[spec["kind"]](**kw)
+    except TypeError as err:
+        raise ValueError(f"{what}: {err}") from None
+
+
+def _scene_emission(scene):
+    from .. import render as rr
+
+    spec = scene.extra.get("emission")
+    if spec is not None:
+        kinds = {"reflectance": rr.Reflectance, "blackbody": rr.Blackbody,
+                 "monochromatic": rr.Monochromatic}
+        return _description_to(kinds, spec, f"scene {scene.name!r}: extra['emission']")
+    if scene.view == "doppler" and "wavelength_nm" in scene.extra:
+        return rr.Monochromatic(float(scene.extra["wavelength_nm"]))
+    return rr.Reflectance()
+
+
+def scene_bodies(scene, texture=None):
+    """The :class:`relcourse.render.Body` list of a scene: every body the camera sees.
+
+    Parameters
+    ----------
+    scene : relcourse.scenes.Scene
+    texture : {"checker", "latlong", "solid"}, callable or None
+        None: each body's own texture description (``extra["texture"]`` of the scene,
+        or the body's), else the default of :func:`camera_image`; a name or a callable
+        paints every body with it.
+
+    Returns
+    -------
+    list of relcourse.render.Body
+
+    Raises
+    ------
+    ValueError
+        A body without surfaces (points and lines have no camera image) or a motion the
+        renderer does not draw (only inertial and Born-rigid bodies).
+    RelativityError
+        A Born-rigid body reaching beyond its pivot.
+
+    Examples
+    --------
+    >>> from relcourse import scenes
+    >>> from relcourse.plotting.camera import scene_bodies
+    >>> [b.name for b in scene_bodies(scenes.get("terrell_cube"))]
+    ['cube']
+    """
+    from .. import render as rr
+
+    if texture is not None and not callable(texture) and texture not in TEXTURES:
+        raise ValueError(f"texture: must be one of {TEXTURES}, a callable or None; "
+                         f"got {texture!r}")
+    emission = _scene_emission(scene)
+    kinds = {"checker": rr.checker, "latlong": rr.latlong, "solid": rr.solid}
+    out = []
+    for k, sb in enumerate(scene.all_bodies()):
+        mesh = sb.mesh()
+        if not len(getattr(mesh, "faces", ())):
+            raise ValueError(
+                f"scene {scene.name!r}: the camera view ray-traces surfaces, and its body "
+                f"{mesh.name or k!r} has none (points and lines have no camera image); "
+                "try --view shape")
+        if texture is None and sb.texture is not None:
+            tex = _description_to(kinds, sb.texture, f"scene {scene.name!r}: texture")
+        else:
+            tex = _default_texture(mesh, texture)
+        try:
+            out.append(rr.Body(mesh, sb.motion, texture=tex, emission=emission,
+                               name=sb.name or None))
+        except TypeError:
+            raise ValueError(
+                f"scene {scene.name!r}: the renderer draws inertial and Born-rigid bodies "
+                f"exactly; this scene's motion is a {type(sb.motion).__name__}") from None
+    return out
+
+
+def _scene_times(scene, times):
+    if times is None:
+        return np.asarray(scene.t_obs, dtype=float)
+    t = np.atleast_1d(check_finite("times", times)).astype(float).ravel()
+    if not t.size:
+        raise ValueError("times: need at least one observation time")
+    return t
+
+
+def _aim_track(scene, times):
+    """Unit view directions towards the main body's reference point, one per time; times
+    at which it is not visible (or at the observer) take the nearest visible one."""
+    from ..appearance import apparent_position
+
+    x = np.asarray(apparent_position(scene.motion, np.zeros((len(times), 3)), times),
+                   dtype=float).reshape(-1, 3)
+    n = np.linalg.norm(x, axis=1)
+    ok = np.isfinite(n) & (n > 1e-12)
+    if not ok.any():
+        raise ValueError(
+            f"scene {scene.name!r}: nothing is seen at any of these times (the body is not "
+            "visible yet, or surrounds the observer); give times after it comes into view")
+    good = np.flatnonzero(ok)
+    nearest = good[np.clip(np.searchsorted(good, np.arange(len(times))), 0, len(good) - 1)]
+    prev = good[np.clip(np.searchsorted(good, np.arange(len(times))) - 1, 0, len(good) - 1)]
+    idx = np.arange(len(times))
+    pick = np.where(np.abs(prev - idx) < np.abs(nearest - idx), prev, nearest)
+    pick = np.where(ok, idx, pick)
+    return x[pick] / n[pick, None]
+
+
+def scene_cameras(scene, times=None, projection=None, fov_deg=None):
+    """The camera of each frame of a scene: ``[(camera, camera_position), ...]``.
+
+    The scene's ``extra`` sets them: ``projection`` ("angular" by default),
+    ``camera_direction`` (one per ``scene.t_obs``, used when ``times`` are those, or one
+    for every time; otherwise the camera follows the main body's reference point),
+    ``camera_up``, ``fov_deg`` (default twice the body's angular diameter, the median
+    over the times, at most 150 deg) and ``camera_velocity`` (a camera flying through the
+    scene, at ``camera_velocity * t`` at time t).
+
+    Examples
+    --------
+    >>> from relcourse import scenes
+    >>> from relcourse.plotting.camera import scene_cameras
+    >>> (cam, pos), = scene_cameras(scenes.get("street_flight"), [10.0])
+    >>> cam.fov_deg, pos.tolist()
+    (120.0, [9.0, 0.0, 0.0])
+    """
+    from .. import render as rr
+    from ..optics import PinholeCamera
+
+    extra = scene.extra
+    t = _scene_times(scene, times)
+    projection = projection or extra.get("projection", "angular")
+    if projection not in _PROJECTIONS:
+        raise ValueError(f"projection: must be one of {_PROJECTIONS}; got {projection!r}")
+    vc = as_vector3("camera_velocity", extra.get("camera_velocity", (0.0, 0.0, 0.0)))
+    given = extra.get("camera_direction")
+    dirs = None
+    if given is not None and len(given) == 1:
+        dirs = np.repeat(np.asarray(given, dtype=float), len(t), axis=0)
+    elif given is not None and len(given) == len(scene.t_obs):
+        lookup = {float(s): d for s, d in zip(scene.t_obs, given, strict=True)}
+        if all(float(s) in lookup for s in t):
+            dirs = np.asarray([lookup[float(s)] for s in t], dtype=float)
+    if dirs is None:
+        if np.any(vc):
+            dirs = np.repeat(vc[None, :] / np.linalg.norm(vc), len(t), axis=0)
+        else:
+            dirs = _aim_track(scene, t)
+    if fov_deg is None:
+        fov_deg = extra.get("fov_deg")
+    if fov_deg is None:
+        from ..appearance import apparent_position
+
+        v = np.asarray(scene.mesh().vertices, dtype=float)
+        radius = float(np.max(np.linalg.norm(v, axis=1)))
+        x = np.asarray(apparent_position(scene.motion, np.zeros((len(t), 3)), t), dtype=float)
+        dist = np.linalg.norm(x.reshape(-1, 3), axis=1)
+        dist = dist[np.isfinite(dist)]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            half = np.where(dist > radius, np.degrees(np.arcsin(radius / dist)), 90.0)
+        fov_deg = float(np.clip(4.0 * np.median(half), 1.0, 150.0)) if half.size else 90.0
+    up_hint = extra.get("camera_up")
+    out = []
+    for k, s in enumerate(t):
+        d = dirs[k]
+        up = _up_for(d, up_hint)
+        if abs(float(np.dot(up, d))) > 0.999 * np.linalg.norm(up) * np.linalg.norm(d):
+            up = _up_for(d, None)
+        cam = (rr.AngularCamera(d, up=up, fov_deg=fov_deg) if projection == "angular"
+               else PinholeCamera(d, up=up, fov_deg=fov_deg))
+        out.append((cam, vc * float(s)))
+    return out
+
+
+def camera_frames(scene, times=None, *, size=(512, 512), effects=None, texture=None,
+                  exposure=None, supersample=1, projection=None, fov_deg=None,
+                  background=None):
+    r"""The camera images of a scene, one :class:`relcourse.render.RenderedImage` per time
+    (a generator: each frame is rendered when it is asked for, so a film of any length
+    holds one frame at a time).
+
+    Parameters
+    ----------
+    scene : relcourse.scenes.Scene or str
+        A scene or a preset name: every body of it (:meth:`~relcourse.scenes.Scene.all_bodies`).
+    times : array_like, optional
+        Observation times (default the scene's ``t_obs``).
+    size : (int, int)
+        ``(width, height)`` in pixels.
+    effects : {"geometry", "doppler", "all"} or tuple, optional
+        Default: the scene's ``extra["effects"]``, else "all".
+    texture : {"checker", "latlong", "solid"}, callable or None
+        See :func:`scene_bodies`.
+    exposure : float, optional
+        One exposure for every frame; default :func:`relcourse.render.spectra.exposure_for`
+        of the scene's emission (the rest-frame white is shown white), so a film does
+        not flicker.
+    supersample : int
+        As in :func:`relcourse.render.render`.
+    projection, fov_deg : optional
+        Override the scene's camera (:func:`scene_cameras`).
+    background : RGB triple, optional
+        sRGB colour of the sky (default a dark grey).
+
+    Yields
+    ------
+    relcourse.render.RenderedImage
+        ``.to_pil()`` gives the picture.
+
+    Raises
+    ------
+    ValueError
+        The scene cannot be photographed (see :func:`scene_bodies`), bad parameters.
+
+    Notes
+    -----
+    Each pixel is exact: its past light ray from the camera event meets the bodies as
+    :func:`relcourse.render.render` finds it,
+    :math:`t_{em} = t_{obs} - |\mathbf x_{em} - \mathbf x_{cam}|`.
+
+    Examples
+    --------
+    >>> from relcourse.plotting import camera_frames
+    >>> frames = camera_frames("terrell_cube", [0.0, 1.0], size=(48, 32))
+    >>> [im.size for im in frames]
+    [(48, 32), (48, 32)]
+    """
+    from .. import render as rr
+
+    if isinstance(scene, str):
+        from .. import scenes
+
+        scene = scenes.get(scene)
+    bodies = scene_bodies(scene, texture)
+    if effects is None:
+        effects = scene.extra.get("effects", "all")
+    rr.image.parse_effects(effects)                      # a bad value fails here, once
+    rr.camera_rays.check_size(size)
+    if exposure is None:
+        exposure = rr.spectra.exposure_for([b.emission for b in bodies])
+    if background is None:
+        background = tuple(int(_SKY[k:k + 2], 16) / 255 for k in (1, 3, 5))
+    vc = as_vector3("camera_velocity", scene.extra.get("camera_velocity", (0.0, 0.0, 0.0)))
+    t = _scene_times(scene, times)
+    cams = scene_cameras(scene, t, projection=projection, fov_deg=fov_deg)
+    return _frames(bodies, cams, t, dict(size=size, effects=effects, exposure=exposure,
+                                         supersample=supersample, background=background,
+                                         camera_velocity=vc))
+
+
+def _frames(bodies, cams, times, kw):
+    from .. import render as rr
+
+    for (cam, pos), s in zip(cams, times, strict=True):
+        yield rr.render(bodies, cam, float(s), camera_position=pos, **kw)
+
+
+def frame_extent(image):
+    """``(left, right, bottom, top)`` in degrees of a :class:`~relcourse.render.RenderedImage`
+    (the axis of :func:`camera_image`: angles for the angular camera, image-plane
+    coordinates in units of 1/57.3 for a pinhole)."""
+    from .. import render as rr
+
+    cam = image.camera
+    w, h = image.size
+    half = (cam.fov_deg / 2 if isinstance(cam, rr.AngularCamera)
+            else float(np.degrees(np.tan(np.radians(cam.fov_deg) / 2))))
+    return (-half, half, -half * h / w, half * h / w)
+
+
+def camera_figure(images, labels=None, columns=None, panel_inches=3.6, dpi=100):
+    """A matplotlib ``Figure`` of camera images (one panel each, axes in degrees).
+
+    Parameters
+    ----------
+    images : sequence of relcourse.render.RenderedImage
+    labels : sequence of str, optional
+        Panel titles.
+    columns : int, optional
+        Default: all in one row up to 6, else 4 per row.
+
+    Examples
+    --------
+    >>> from relcourse.plotting import camera_frames
+    >>> from relcourse.plotting.camera import camera_figure
+    >>> fig = camera_figure(list(camera_frames("terrell_globe", [0.0], size=(40, 40))))
+    >>> len(fig.axes), len(fig.axes[0].images)
+    (1, 1)
+    """
+    from matplotlib.figure import Figure
+
+    from .. import render as rr
+
+    images = list(images)
+    if not images:
+        raise ValueError("images: need at least one image")
+    n = len(images)
+    cols = int(columns) if columns else (n if n <= 6 else 4)
+    rows = -(-n // cols)
+    w, h = images[0].size
+    fig = Figure(figsize=(panel_inches * cols, (panel_inches * h / w + 0.6) * rows), dpi=dpi,
+                 layout="constrained")
+    axes = fig.subplots(rows, cols, squeeze=False).ravel()
+    for k, (ax, im) in enumerate(zip(axes, images, strict=False)):
+        ax.set_facecolor(_SKY)
+        ax.imshow(im.rgb, extent=frame_extent(im), origin="upper",
+                  interpolation="antialiased")
+        angular = isinstance(im.camera, rr.AngularCamera)
+        ax.set_xlabel("angle right (deg)" if angular else "image plane right (deg)")
+        if k % cols == 0:
+            ax.set_ylabel("angle up (deg)" if angular else "image plane up (deg)")
+        if labels is not None:
+            ax.set_title(str(labels[k]), fontsize="medium")
+    for ax in axes[n:]:
+        ax.set_visible(False)
+    return fig
+
+
+def camera_panels(images, labels=None, columns=None, gap=6):
+    """Camera images side by side in one ``PIL.Image`` (a grid), each with its label.
+
+    Parameters
+    ----------
+    images : sequence of RenderedImage or PIL.Image.Image
+    labels : sequence of str, optional
+        A caption above each panel.
+    columns : int, optional
+        Default: all in one row up to 6, else 4 per row.
+
+    Examples
+    --------
+    >>> from relcourse.plotting import camera_frames
+    >>> from relcourse.plotting.camera import camera_panels
+    >>> im = camera_panels(list(camera_frames("terrell_cube", size=(40, 30))))
+    >>> im.size                                    # five panels in a row, 6 px apart
+    (224, 48)
+    """
+    from PIL import Image, ImageDraw
+
+    tiles = [im if isinstance(im, Image.Image) else im.to_pil() for im in images]
+    if not tiles:
+        raise ValueError("images: need at least one image")
+    n = len(tiles)
+    cols = int(columns) if columns else (n if n <= 6 else 4)
+    rows = -(-n // cols)
+    w, h = tiles[0].size
+    pad = 18
+    out = Image.new("RGB", (cols * w + (cols - 1) * gap, rows * (h + pad) + (rows - 1) * gap),
+                    (24, 24, 28))
+    draw = ImageDraw.Draw(out)
+    for k, tile in enumerate(tiles):
+        x, y = (k % cols) * (w + gap), (k // cols) * (h + pad + gap)
+        out.paste(tile, (x, y + pad))
+        if labels is not None:
+            draw.text((x + 4, y + 3), str(labels[k]), fill=(230, 230, 230))
+    return out
+
+
+def label_frame(image, text):
+    """A copy of a ``PIL.Image`` with ``text`` in its top left corner (a frame's time)."""
+    from PIL import ImageDraw
+
+    out = image.copy()
+    draw = ImageDraw.Draw(out)
+    x, y = 6, 4
+    box = draw.textbbox((x, y), text)
+    draw.rectangle((box[0] - 3, box[1] - 2, box[2] + 3, box[3] + 2), fill=(16, 16, 20))
+    draw.text((x, y), text, fill=(235, 235, 235))
+    return out
+
+
+def write_frames(frames, path, fps=12.0):
+    """Stream RGB frames (``PIL.Image`` or (H, W, 3) uint8 arrays) into a GIF or an MP4.
+
+    Each frame is written as soon as it arrives and then dropped: the memory used does
+    not depend on the number of frames.
+
+    Parameters
+    ----------
+    frames : iterable
+    path : str or pathlib.Path
+        ``.gif`` (Pillow) or ``.mp4`` (H.264 via ``imageio-ffmpeg``; odd sizes are cropped
+        by one pixel, as yuv420p needs even ones).
+    fps : float
+        Frames per second (at most 50 for a GIF).
+
+    Returns
+    -------
+    int
+        The number of frames written.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib, numpy as np
+    >>> from relcourse.plotting.camera import write_frames
+    >>> out = pathlib.Path(tempfile.mkdtemp()) / "two.gif"
+    >>> write_frames((np.full((8, 8, 3), k * 80, np.uint8) for k in range(2)), out, fps=5)
+    2
+    """
+    import pathlib
+
+    from .animation import _gif_delay, _GifStream
+
+    path = pathlib.Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in (".gif", ".mp4"):
+        raise ValueError(f"path: must end in .gif or .mp4; got {path.name!r}")
+    fps = float(fps)
+    if not (np.isfinite(fps) and fps > 0):
+        raise ValueError(f"fps: must be > 0; got {fps!r}")
+    it = iter(frames)
+    n = 0
+    if suffix == ".gif":
+        delay = _gif_delay(fps)
+        with _GifStream(path, delay) as gif:
+            for f in it:
+                gif.write(np.asarray(f, dtype=np.uint8))
+                n += 1
+                del f
+        return n
+    try:
+        import imageio_ffmpeg as ffmpeg
+    except ImportError:  # pragma: no cover - depends on the environment
+        raise RuntimeError("MP4 output needs ffmpeg: pip install imageio-ffmpeg") from None
+    writer = None
+    try:
+        for f in it:
+            a = np.asarray(f, dtype=np.uint8)
+            if writer is None:
+                h, w = a.shape[0] - a.shape[0] % 2, a.shape[1] - a.shape[1] % 2
+                writer = ffmpeg.write_frames(str(path), (w, h), fps=fps, codec="libx264",
+                                             pix_fmt_out="yuv420p", macro_block_size=1)
+                writer.send(None)
+            writer.send(np.ascontiguousarray(a[:h, :w]))
+            n += 1
+            del f, a
+    finally:
+        if writer is not None:
+            writer.close()
+    return n
