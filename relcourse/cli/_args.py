@@ -37,6 +37,7 @@ __all__ = [
     "OutputDir",
     "OutputFile",
     "Parser",
+    "Size",
     "atomic_outputs",
     "course_notebooks",
     "find_dir",
@@ -68,6 +69,9 @@ LIMITS = {
     "dpi": (10, 600),
     # frames per second (GIF delays are whole hundredths of a second: at most 50 fps)
     "fps": (0.1, 60.0),
+    # image width and height in pixels (--size WxH): 4096 x 4096 ray-traces in ~30 s and
+    # needs ~6 GB of per-pixel fields
+    "size": (16, 4096),
 }
 
 
@@ -198,6 +202,34 @@ class Integer:
         if value is None or not self.lo <= value <= self.hi:
             raise argparse.ArgumentTypeError(f"must be {self.describe()}; got {text!r}")
         return value
+
+
+class Size:
+    """argparse type: ``WxH``, an image size in pixels, each side in ``[lo, hi]``.
+
+    Examples
+    --------
+    >>> Size(16, 4096)("1024x768")
+    (1024, 768)
+    >>> Size(16, 4096).describe()
+    'WIDTHxHEIGHT in pixels, each from 16 to 4096'
+    """
+
+    _RX = re.compile(r"^\s*(\d+)\s*[xX]\s*(\d+)\s*$")
+
+    def __init__(self, lo, hi):
+        self.lo, self.hi = int(lo), int(hi)
+        self.__name__ = "size"
+
+    def describe(self):
+        """The allowed values, in words."""
+        return f"WIDTHxHEIGHT in pixels, each from {self.lo} to {self.hi}"
+
+    def __call__(self, text):
+        m = self._RX.match(str(text))
+        if m is None or not all(self.lo <= int(g) <= self.hi for g in m.groups()):
+            raise argparse.ArgumentTypeError(f"must be {self.describe()}; got {text!r}")
+        return int(m[1]), int(m[2])
 
 
 # ------------------------------------------------------------------------------- paths

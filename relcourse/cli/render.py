@@ -14,7 +14,7 @@ __all__ = ["add_parser", "render_times", "run"]
 
 import time
 
-from ._args import LIMITS, CLIError, Integer, Number, OutputFile, atomic_outputs
+from ._args import LIMITS, CLIError, Integer, Number, OutputFile, Size, atomic_outputs
 
 VIEWS = ("shape", "camera", "doppler")
 PLANES = ("xy", "xz", "yz")
@@ -25,6 +25,10 @@ T_OBS = Number(-LIMITS["t_obs"], LIMITS["t_obs"], unit="s")
 FRAMES = Integer(2, LIMITS["frames"])
 DPI = Integer(*LIMITS["dpi"])
 FPS = Number(*LIMITS["fps"])
+SIZE = Size(*LIMITS["size"])
+EFFECTS = ("geometry", "doppler", "all")
+TEXTURES = ("checker", "latlong", "solid")
+CAMERA_SIZE = (640, 480)
 _GIF_MAX_FPS = 50.0
 _FFMPEG_FIX = (
     "writing .mp4 needs ffmpeg: pip install imageio-ffmpeg (or pip install -e '.[video]'), "
@@ -66,6 +70,15 @@ def add_parser(sub):
                         f"{_GIF_MAX_FPS:g} for a GIF (default 12)")
     render.add_argument("--dpi", type=DPI, default=100,
                         help=f"resolution, {DPI.describe()} (default 100)")
+    render.add_argument("--size", type=SIZE, default=None, metavar="WxH",
+                        help=f"camera view: image (or frame) size, {SIZE.describe()} "
+                        f"(default {CAMERA_SIZE[0]}x{CAMERA_SIZE[1]})")
+    render.add_argument("--effects", choices=EFFECTS, default=None,
+                        help="camera view: geometry (light delay + aberration), doppler (+ "
+                        "colour shift) or all (+ searchlight); default: the scene's, else all")
+    render.add_argument("--texture", choices=TEXTURES, default=None,
+                        help="camera view: the surface pattern (default: the scene's, else "
+                        "latlong for spheres and checker for other bodies)")
     render.add_argument("--quiet", action="store_true", help="no progress bar")
     render.set_defaults(func=run)
     return render
@@ -211,6 +224,33 @@ def _render_animation(scene, view, times, out, plane, measured, dpi, fps, progre
                     progress=progress, figsize=(5.0, 5.0), **kw)
 
 
+def _render_camera(scene, times, out, args, animated):
+    """The ray-traced camera view (relcourse.plotting.camera.camera_frames): one picture of
+    --size pixels per time (PNG: panels side by side; SVG: a figure with angle axes), or a
+    film streamed frame by frame with one exposure for all frames."""
+    from tqdm.auto import tqdm
+
+    from relcourse.plotting import camera as rcam
+
+    frames = rcam.camera_frames(scene, times, size=args.size or CAMERA_SIZE,
+                                effects=args.effects, texture=args.texture)
+    labels = [f"t_obs = {float(t):.4g} s" for t in times]
+    if animated:
+        with tqdm(total=len(times), desc="rendering frames", unit="frame",
+                  disable=args.quiet) as bar:
+            def pictures():
+                for im, label in zip(frames, labels, strict=True):
+                    yield rcam.label_frame(im.to_pil(), label)
+                    bar.update(1)
+            rcam.write_frames(pictures(), out, fps=args.fps)
+    elif out.suffix.lower() == ".svg":
+        rcam.camera_figure(frames, labels).savefig(out, format="svg", bbox_inches="tight")
+    else:
+        images = list(frames)
+        pic = images[0].to_pil() if len(images) == 1 else rcam.camera_panels(images, labels)
+        pic.save(out, format="PNG")
+
+
 def _check_ffmpeg():
     try:
         import imageio_ffmpeg
@@ -236,10 +276,16 @@ def run(args):
                        f"{args.fps:g}: lower --fps or write an .mp4", code=2)
     if suffix == ".mp4":
         _check_ffmpeg()
+    given = [f"--{k}" for k in ("size", "effects", "texture") if getattr(args, k) is not None]
+    if given and view != "camera":
+        raise CLIError(f"{', '.join(given)}: only for --view camera (the {view} view is "
+                       "drawn by matplotlib; see --dpi)", code=2)
     start = time.perf_counter()
     with atomic_outputs([out]) as (tmp,):
         try:
-            if animated:
+            if view == "camera":
+                _render_camera(scene, times, tmp, args, animated)
+            elif animated:
                 _render_animation(scene, view, times, tmp, args.plane, not args.no_measured,
                                   args.dpi, args.fps, progress=not args.quiet)
             else:
@@ -254,8 +300,10 @@ def run(args):
             if "ffmpeg" in str(err).lower():
                 raise CLIError(_FFMPEG_FIX, code=1) from None
             raise CLIError(f"could not render {scene.name!r}: {err}", code=1) from None
-        except ValueError as err:
-            raise CLIError(f"scene {scene.name!r}: {err}", code=2) from None
+        except (ValueError, TypeError) as err:
+            msg = str(err)
+            raise CLIError(msg if msg.startswith("scene ") else f"scene {scene.name!r}: {msg}",
+                           code=2) from None
     seconds = time.perf_counter() - start
     what = f"{len(times)} frames" if animated else f"{len(times)} panel(s)"
     print(f"relcourse render: wrote {out} ({view} view, {what}, {seconds:.1f} s)")
