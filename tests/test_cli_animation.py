@@ -150,19 +150,21 @@ def test_camera_axes_are_fixed_and_hold_every_frame():
     times = np.linspace(-10.0, 10.0, 9)
     draw = animation._camera_drawer(s.mesh(), s.motion, times, "auto",
                                     {"projection": "angular", "doppler": True})
-    limits, points = set(), []
+    limits, extents, hits = set(), set(), 0
     for k in range(len(times)):
         ax = Figure().subplots()
         draw(ax, k)
         limits.add((ax.get_xlim(), ax.get_ylim()))
-        for coll in ax.collections:
-            for path in coll.get_paths():
-                points.append(path.vertices)
-    assert len(limits) == 1
+        (im,) = ax.get_images()                       # the ray-traced frame
+        extents.add(tuple(np.round(im.get_extent(), 12)))
+        hits += int(np.any(np.asarray(im.get_array())[..., :3] > 0))
+    # one view for the whole animation: the same axes and the same image extent
+    assert len(limits) == 1 and len(extents) == 1
     (x0, x1), (y0, y1) = limits.pop()
-    pts = np.concatenate(points)
-    assert x0 <= pts[:, 0].min() and pts[:, 0].max() <= x1
-    assert y0 <= pts[:, 1].min() and pts[:, 1].max() <= y1
+    left, right, bottom, top = extents.pop()
+    assert (min(x0, x1), max(x0, x1)) == pytest.approx((min(left, right), max(left, right)))
+    assert (min(y0, y1), max(y0, y1)) == pytest.approx((min(bottom, top), max(bottom, top)))
+    assert hits >= len(times) - 1          # the sphere is in view (at most one frame dark)
 
 
 def test_render_frames_still_returns_a_list():

@@ -9,8 +9,9 @@ of the apparent shape (``kind="snapshot"``), camera images (``kind="camera"``,
 
 The axes stay fixed over an animation. For snapshots they are the exact bounding box of
 every frame, found by a first pass that computes the apparent positions of all frames in
-chunks and keeps only their running minimum and maximum; for the camera's angular
-projection they come from a coarse pass over at most :data:`COARSE_FRAMES` frames.
+chunks and keeps only their running minimum and maximum; a camera image fills the
+camera's field of view, fixed over the animation (one view direction, and the widest field
+of view of a coarse pass over at most :data:`COARSE_FRAMES` frames).
 """
 
 __all__ = ["COARSE_FRAMES", "animate", "iter_frames", "render_frames", "snapshot_drawer"]
@@ -26,8 +27,6 @@ from ._style import COLORS, axis_label
 
 _PLANES = {"xy": (0, 1), "xz": (0, 2), "yz": (1, 2)}
 _KINDS = ("snapshot", "camera")
-#: Frames sampled to fix the axes of a camera animation (angular projection).
-COARSE_FRAMES = 33
 # Points per chunk of the bounding-box pass (times x vertices): a few MB at a time.
 _CHUNK_POINTS = 200_000
 # Frames between two full garbage collections while streaming.
@@ -132,6 +131,10 @@ def snapshot_drawer(mesh, motion, times, plane="xy", measured=True, method="auto
     return draw
 
 
+#: Frames sampled to fix the field of view of a camera animation.
+COARSE_FRAMES = 33
+
+
 def _coarse(times):
     """At most COARSE_FRAMES indices of ``times``, evenly spread, first and last included."""
     n = len(times)
@@ -146,27 +149,22 @@ def _camera_drawer(mesh, motion, times, method, kwargs):
         mid = camera_image(mesh, motion, float(times[len(times) // 2]), method=method,
                            **{k: v for k, v in kw.items() if k != "direction"})
         kw["direction"] = mid.direction
-    limits = None
-    if kw.get("projection", "angular") == "angular":
-        # Fixed axes: the extent of a coarse sample of frames (geometry only, no colours).
+    if kw.get("fov_deg") is None:
+        # One field of view for the whole animation (so the axes stay fixed): the widest
+        # that camera_image picks for a coarse sample of the frames (tiny renders).
         geo = {k: v for k, v in kw.items() if k in ("projection", "direction", "up")}
-        lo, hi = np.full(2, np.inf), np.full(2, -np.inf)
+        fovs = []
         for k in _coarse(times):
             try:
-                img = camera_image(mesh, motion, float(times[k]), method=method, **geo)
+                img = camera_image(mesh, motion, float(times[k]), method=method,
+                                   size=(8, 8), **geo)
             except ValueError:          # nothing visible yet at this time
                 continue
-            p = img.points[np.isfinite(img.points).all(axis=1)]
-            lo, hi = np.minimum(lo, p.min(axis=0)), np.maximum(hi, p.max(axis=0))
-        if np.all(np.isfinite(lo)):
-            c, h = 0.5 * (lo + hi), 0.55 * float(np.max(hi - lo)) + 1e-9
-            limits = (c[0] - h, c[0] + h), (c[1] - h, c[1] + h)
-
+            fovs.append(img.fov_deg)
+        if fovs:
+            kw["fov_deg"] = max(fovs)
     def draw(ax, k):
         camera_view(mesh, motion, float(times[k]), method=method, ax=ax, **kw)
-        if limits is not None:
-            ax.set_xlim(*limits[0])
-            ax.set_ylim(*limits[1])
 
     return draw
 
