@@ -242,3 +242,157 @@ def test_measure_step_latency():
     assert d["bytes_per_step"] > 17 * 17 * 8          # the new x coordinates went out
     # the benchmark size (goal 20 ms); a loose bound so a slow CI machine passes
     assert widgets.measure_step_latency(n=64, repeats=5) < 0.2
+
+
+# --------------------------------------------------------------------------- the figure's messages
+class _RecordingComms:
+    """Stands in for the kernel's comms: records every message each widget sends."""
+
+    def __init__(self):
+        self.log = []                     # (comm_id, msg_type, data, buffers) in order
+
+    def create(self, **kwargs):
+        from comm.base_comm import BaseComm
+
+        log = self.log
+
+        class Recording(BaseComm):
+            def publish_msg(self, msg_type, data=None, metadata=None, buffers=None, **keys):
+                log.append((self.comm_id, msg_type, data or {}, list(buffers or [])))
+
+        return Recording(**kwargs)
+
+    def of(self, widget):
+        return [m for m in self.log if m[0] == widget.comm.comm_id]
+
+
+@pytest.fixture
+def comms(monkeypatch):
+    import comm
+
+    rec = _RecordingComms()
+    monkeypatch.setattr(comm, "create_comm", rec.create)
+    return rec
+
+
+def _n(value):
+    """Length of a serialised array: a binary one ({dtype, shape}) or a list."""
+    return value["shape"][0] if isinstance(value, dict) else len(value)
+
+
+def _independent_key_trace(kind):
+    """(trace index, x length) of one trace per explorer, from the pure update function."""
+    if kind == "shape":
+        d = widgets.update_shape({})
+        return 0, len(d["seen"]["vertices"])
+    if kind == "lightcone":
+        d = widgets.update_lightcone({})
+        names = [t.name for t in d["figure"].data]
+        i = names.index("emission events (points)")
+        return i, int(np.count_nonzero(d["event"].visible))
+    if kind == "doppler":
+        return 0, len(widgets.update_doppler({})["geometry"]["vertices"])
+    if kind == "camera":
+        return 0, 3 * len(widgets.update_camera({})["image"].polygons)
+    d = widgets.update_born_rigid({})
+    return 0, len(d["t"])
+
+
+EXPLORER_KINDS = {"shape": widgets.explore_shape, "lightcone": widgets.explore_lightcone,
+                  "doppler": widgets.explore_doppler, "camera": widgets.explore_camera,
+                  "born-rigid": widgets.explore_born_rigid}
+
+
+@pytest.mark.parametrize("kind", list(EXPLORER_KINDS))
+def test_explorer_figure_first_message_holds_every_trace(kind, comms):
+    """The browser's first state of the figure is the whole figure (issue 10, item 13)."""
+    ex = EXPLORER_KINDS[kind]()
+    fw = ex.figure
+    assert f"relcourse-explorer-{kind}" in ex._dom_classes
+    sent = comms.of(fw)
+    assert [m[1] for m in sent] == ["comm_open"], [m[1:3] for m in sent]
+    state = sent[0][2]["state"]
+    data = state["_widget_data"]
+    assert [t.get("name") for t in data] == [t.name for t in fw.data]
+    i, n = _independent_key_trace(kind)
+    assert _n(data[i]["x"]) == n
+    assert state["_widget_layout"]["title"]["text"] == fw.layout.title.text
+    # the front end: a small loader, plotly's module as one binary buffer
+    from relcourse.widgets._figure import plotly_bundle
+
+    bundle, key = plotly_bundle()
+    assert len(state["_esm"]) < 20_000 and "plotly" in key
+    assert state["_bundle_key"] == key
+    assert any(bytes(b) == bundle for b in sent[0][3])
+    assert len(bundle) > 1_000_000                  # plotly.js is inside
+    # the channel is a plain widget model whose comm opened before the figure's
+    ch = comms.of(fw._channel)
+    assert state["_channel"] == f"IPY_MODEL_{fw._channel.model_id}"
+    assert ch[0][1] == "comm_open" and comms.log.index(ch[0]) < comms.log.index(sent[0])
+    assert ch[0][2]["state"]["_model_module"] == "@jupyter-widgets/base"
+    assert ch[0][2]["state"]["_view_name"] is None
+
+
+def _py2js(messages):
+    return [(m[2]["state"], m[3]) for m in messages
+            if m[1] == "comm_msg" and any(k.startswith("_py2js_") and v is not None
+                                          for k, v in m[2].get("state", {}).items())]
+
+
+def test_explorer_figure_edits_reach_a_listening_page_only_and_late_pages_resync(comms):
+    ex = widgets.explore_lightcone()
+    fw, ch = ex.figure, ex.figure._channel
+    ex.controls["t_obs"].value = 2.0                 # no page listens yet: nothing sent
+    assert _py2js(comms.of(fw)) == [] and _py2js(comms.of(ch)) == []
+    n_before = len(comms.of(ch))
+    fw._handle_custom_msg({"relcourse": "listening"}, [])      # the loader subscribed
+    resync = _py2js(comms.of(ch)[n_before:])
+    assert len(resync) == 1 and set(resync[0][0]) == {"_py2js_update"}
+    msg = resync[0][0]["_py2js_update"]
+    assert msg["style_traces"] == list(range(len(fw.data)))
+    assert msg["layout_data"]["title"]["text"] == fw.layout.title.text
+    assert "t_obs = 2 s" in fw.layout.title.text
+    xs = msg["style_data"]["x"]
+    assert [_n(x) for x in xs] == [len(t.x) for t in fw.data]
+    # a prop that a trace does not have is None (plotly.js removes it), never undefined
+    kinds = {k: [t.type for t, v in zip(fw.data, vals, strict=True) if v is None]
+             for k, vals in msg["style_data"].items()}
+    assert "surface" in kinds["mode"] and "scatter3d" not in kinds["mode"]
+    assert "_undefined_" not in str(msg)
+    # from now on every edit goes out on the channel, none on the figure's own comm
+    n_fig, n_ch = len(comms.of(fw)), len(comms.of(ch))
+    ex.controls["t_obs"].value = 3.0
+    assert _py2js(comms.of(fw)[n_fig:]) == []
+    edits = _py2js(comms.of(ch)[n_ch:])
+    assert edits and all(set(s) <= {"_py2js_update", "_py2js_restyle", "_py2js_relayout"}
+                         for s, _ in edits)
+    # a page opened later starts from the initial state: it gets the whole figure again
+    n_ch = len(comms.of(ch))
+    fw._handle_custom_msg({"relcourse": "listening"}, [])
+    assert len(_py2js(comms.of(ch)[n_ch:])) == 1
+    fw._handle_custom_msg({"something": "else"}, [])          # other messages: ignored
+    assert len(_py2js(comms.of(ch)[n_ch:])) == 1
+
+
+def test_explorer_figure_never_edited_needs_no_resync(comms):
+    ex = widgets.explore_born_rigid()
+    ch = ex.figure._channel
+    ex.figure._handle_custom_msg({"relcourse": "listening"}, [])
+    assert _py2js(comms.of(ch)) == []
+    ex.controls["t_obs"].value = 2.0
+    assert len(_py2js(comms.of(ch))) >= 1
+    ex.figure.close()
+    assert ex.figure.comm is None and ch.comm is None
+
+
+def test_slider_values_put_on_the_step_grid_by_the_browser_recompute_nothing(comms):
+    """A drawn slider sends back its value on its step grid (1.0 -> 1.0000000000000002)."""
+    ex = widgets.explore_camera()
+    fw = ex.figure
+    fw._handle_custom_msg({"relcourse": "listening"}, [])
+    n = len(comms.of(fw._channel))
+    ex.controls["size"].value = 1.0000000000000002
+    ex.controls["speed"].value = 0.8000000000000002
+    assert ex.n_updates == 0 and len(comms.of(fw._channel)) == n
+    ex.controls["speed"].value = 0.81                      # a real move: recomputed, sent
+    assert ex.n_updates == 1 and _py2js(comms.of(fw._channel)[n:])

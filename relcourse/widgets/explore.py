@@ -6,6 +6,10 @@ and a ``FigureWidget`` that is created once and then updated in place with
 :mod:`relcourse.widgets.updates`. Controls carry units and ranges that exclude invalid
 input (|beta| < 1; a Born-rigid body shorter than its rigid limit).
 
+The figure is built whole (every trace it will ever update) before its widget exists, and
+the widget reaches the browser whole and keeps hearing the kernel on a busy machine
+(:mod:`relcourse.widgets._figure`).
+
 In the static book (``RELCOURSE_BOOK=1``) each ``explore_*`` returns a
 :class:`~relcourse.widgets.StaticView` of its default state instead.
 """
@@ -24,10 +28,13 @@ import html
 import ipywidgets as W
 import numpy as np
 import plotly.graph_objects as go
+from ipywidgets.widgets.widget_bool import CheckboxStyle
+from ipywidgets.widgets.widget_description import DescriptionStyle
 
 from ..plotting._style import COLORS, axis_label
 from ..plotting.renderers import book_mode
 from . import updates as U
+from ._figure import explorer_figure
 from ._static import LIVE_KERNEL_NOTE, StaticView
 
 _STYLE = {"description_width": "11em"}
@@ -51,20 +58,38 @@ _TIPS = {
 }
 
 
-def _slider(desc, value, lo, hi, step, fmt=".2f", continuous=True):
-    return W.FloatSlider(value=value, min=lo, max=hi, step=step, description=desc,
-                         readout_format=fmt, continuous_update=continuous, style=_STYLE,
-                         layout=_wide(), tooltip=_TIPS.get(desc, desc))
+class _Controls:
+    """Makes one explorer's controls; they share one style model per kind of control.
 
+    Every widget model is a message to the browser and a model and a view to build there:
+    the sliders of an explorer share one ``SliderStyle``, its menus one ``DescriptionStyle``
+    and its toggles one ``CheckboxStyle`` and one ``Layout``. Sliders and menus keep a
+    ``Layout`` each (their ``display`` is toggled one by one).
+    """
 
-def _check(desc, value):
-    return W.Checkbox(value=bool(value), description=desc, indent=False,
-                      layout=W.Layout(width="auto"))
+    def __init__(self):
+        self._shared = {}
 
+    def _one(self, kind, make):
+        if kind not in self._shared:           # made on first use: none left unused
+            self._shared[kind] = make()
+        return self._shared[kind]
 
-def _dropdown(desc, options, value):
-    return W.Dropdown(options=list(options), value=value, description=desc, style=_STYLE,
-                      layout=_wide())
+    def slider(self, desc, value, lo, hi, step, fmt=".2f", continuous=True):
+        return W.FloatSlider(value=value, min=lo, max=hi, step=step, description=desc,
+                             readout_format=fmt, continuous_update=continuous,
+                             style=self._one("slider", lambda: W.SliderStyle(**_STYLE)),
+                             layout=_wide(), tooltip=_TIPS.get(desc, desc))
+
+    def check(self, desc, value):
+        return W.Checkbox(value=bool(value), description=desc, indent=False,
+                          style=self._one("check", CheckboxStyle),
+                          layout=self._one("check layout", lambda: W.Layout(width="auto")))
+
+    def dropdown(self, desc, options, value):
+        return W.Dropdown(options=list(options), value=value, description=desc,
+                          style=self._one("menu", lambda: DescriptionStyle(**_STYLE)),
+                          layout=_wide())
 
 
 class Explorer(W.VBox):
@@ -82,6 +107,11 @@ class Explorer(W.VBox):
         The last result of the update function.
     n_updates : int
         How many control changes have updated the figure.
+
+    Notes
+    -----
+    In the page the explorer carries the CSS classes ``relcourse-explorer`` and
+    ``relcourse-explorer-<kind>`` (shape, lightcone, doppler, camera, born-rigid).
 
     Examples
     --------
@@ -118,6 +148,13 @@ class Explorer(W.VBox):
         return p
 
     def _changed(self, change):
+        old, new = change["old"], change["new"]
+        if (isinstance(new, float) and isinstance(old, float) and new != old
+                and abs(new - old) <= 1e-9 * max(1.0, abs(old))):
+            # The browser's slider puts its value on its step grid in floating point
+            # (1.0 -> 1.0000000000000002 with min 0.1, step 0.05) and sends it back when it
+            # is first drawn: the same state, no need to recompute and resend the figure.
+            return
         if self._on_change is not None:
             self._on_change(self, change)
         self.refresh()
@@ -138,7 +175,7 @@ class Explorer(W.VBox):
         return data
 
 
-def _finish(title, controls, base_fig, update, apply, fixed=None, on_change=None):
+def _finish(kind, title, controls, base_fig, update, apply, fixed=None, on_change=None):
     """An :class:`Explorer`, or in the static book a :class:`StaticView` of ``base_fig``."""
     if book_mode():
         # No kernel will ever drive these controls: close them so that no widget state
@@ -149,8 +186,12 @@ def _finish(title, controls, base_fig, update, apply, fixed=None, on_change=None
                     part.close()
             widget.close()
         return StaticView(base_fig, LIVE_KERNEL_NOTE)
-    fw = go.FigureWidget(base_fig)
+    # The figure is complete here (every trace the explorer updates), and the widget sends
+    # it whole in its first message: the browser never draws an empty figure to fill later.
+    fw = explorer_figure(base_fig)
     ex = Explorer(title, controls, fw, update, apply, fixed=fixed, on_change=on_change)
+    ex.add_class("relcourse-explorer")
+    ex.add_class(f"relcourse-explorer-{kind}")
     return ex
 
 
@@ -322,22 +363,23 @@ def explore_shape(scene_or_mesh=None, **params):
     base = _shape_figure(data)
     shape_opts = U.SHAPES if mesh is None else ("custom",)
     body0 = data["mesh"]
+    ui = _Controls()
     c = {
-        "shape": _dropdown("shape", shape_opts, p["shape"]),
-        "size": _slider("size (light-s)", p["size"], 0.1, 5.0, 0.05),
-        "motion": _dropdown("motion", ("inertial", "born rigid"), p["motion"]),
-        "speed": _slider("speed |β| (c)", p["speed"], 0.0, 0.99, 0.01),
-        "azimuth": _slider("direction (deg)", p["azimuth"], -180, 180, 1, ".0f"),
-        "elevation": _slider("elevation (deg)", p["elevation"], -90, 90, 1, ".0f"),
-        "offset_y": _slider("offset y (light-s)", p["offset_y"], -10, 10, 0.1, ".1f"),
-        "offset_z": _slider("offset z (light-s)", p["offset_z"], -10, 10, 0.1, ".1f"),
-        "alpha": _slider("α (1/s)", p["alpha"], 0.01,
+        "shape": ui.dropdown("shape", shape_opts, p["shape"]),
+        "size": ui.slider("size (light-s)", p["size"], 0.1, 5.0, 0.05),
+        "motion": ui.dropdown("motion", ("inertial", "born rigid"), p["motion"]),
+        "speed": ui.slider("speed |β| (c)", p["speed"], 0.0, 0.99, 0.01),
+        "azimuth": ui.slider("direction (deg)", p["azimuth"], -180, 180, 1, ".0f"),
+        "elevation": ui.slider("elevation (deg)", p["elevation"], -90, 90, 1, ".0f"),
+        "offset_y": ui.slider("offset y (light-s)", p["offset_y"], -10, 10, 0.1, ".1f"),
+        "offset_z": ui.slider("offset z (light-s)", p["offset_z"], -10, 10, 0.1, ".1f"),
+        "alpha": ui.slider("α (1/s)", p["alpha"], 0.01,
                          _alpha_max(_rear_extent(body0)), 0.01),
-        "v0": _slider("v0 (c)", p["v0"], -0.95, 0.95, 0.01),
-        "t_obs": _slider("t_obs (s)", p["t_obs"], -20, 20, 0.1, ".1f"),
-        "seen": _check("seen (light-travel delay)", p["seen"]),
-        "measured": _check("measured (same lab time)", p["measured"]),
-        "doppler": _check("Doppler colour", p["doppler"]),
+        "v0": ui.slider("v0 (c)", p["v0"], -0.95, 0.95, 0.01),
+        "t_obs": ui.slider("t_obs (s)", p["t_obs"], -20, 20, 0.1, ".1f"),
+        "seen": ui.check("seen (light-travel delay)", p["seen"]),
+        "measured": ui.check("measured (same lab time)", p["measured"]),
+        "doppler": ui.check("Doppler colour", p["doppler"]),
     }
     fixed = {k: p[k] for k in ("resolution", "offset_x", "lambda_source")}
 
@@ -349,8 +391,8 @@ def explore_shape(scene_or_mesh=None, **params):
             ctl["alpha"].max = _alpha_max(_rear_extent(body))
         _show_motion_controls(ctl)
 
-    ex = _finish("Seen vs measured shape of a moving body", c, base, update, _apply_shape,
-                 fixed=fixed, on_change=on_change)
+    ex = _finish("shape", "Seen vs measured shape of a moving body", c, base, update,
+                 _apply_shape, fixed=fixed, on_change=on_change)
     if isinstance(ex, Explorer):
         _show_motion_controls(ex.controls)
         ex.data = data
@@ -414,21 +456,22 @@ def explore_lightcone(**params):
     base = go.Figure(data["figure"])
     base.update_layout(height=600, uirevision="keep")
     rear = _rear_extent(U.body_mesh(p["shape"], p["size"], 16))
+    ui = _Controls()
     c = {
-        "shape": _dropdown("body", ("point", "vertical line", "rod", "circle"), p["shape"]),
-        "size": _slider("size (light-s)", p["size"], 0.1, 3.0, 0.05),
-        "motion": _dropdown("motion", ("inertial", "born rigid"), p["motion"]),
-        "speed": _slider("speed |β| (c)", p["speed"], 0.0, 0.99, 0.01),
-        "azimuth": _slider("direction (deg)", p["azimuth"], -180, 180, 1, ".0f"),
-        "alpha": _slider("α (1/s)", p["alpha"], 0.01, _alpha_max(rear), 0.01),
-        "v0": _slider("v0 (c)", p["v0"], -0.95, 0.95, 0.01),
-        "offset_x": _slider("offset x (light-s)", p["offset_x"], -5, 5, 0.1, ".1f"),
-        "offset_y": _slider("offset y (light-s)", p["offset_y"], -5, 5, 0.1, ".1f"),
-        "t_obs": _slider("t_obs (s)", p["t_obs"], -5, 5, 0.05),
-        "cone": _check("light cone", p["cone"]),
-        "rays": _check("light rays", p["rays"]),
-        "projection": _check("apparent shape (projection)", p["projection"]),
-        "horizon": _check("Rindler horizon", p["horizon"]),
+        "shape": ui.dropdown("body", ("point", "vertical line", "rod", "circle"), p["shape"]),
+        "size": ui.slider("size (light-s)", p["size"], 0.1, 3.0, 0.05),
+        "motion": ui.dropdown("motion", ("inertial", "born rigid"), p["motion"]),
+        "speed": ui.slider("speed |β| (c)", p["speed"], 0.0, 0.99, 0.01),
+        "azimuth": ui.slider("direction (deg)", p["azimuth"], -180, 180, 1, ".0f"),
+        "alpha": ui.slider("α (1/s)", p["alpha"], 0.01, _alpha_max(rear), 0.01),
+        "v0": ui.slider("v0 (c)", p["v0"], -0.95, 0.95, 0.01),
+        "offset_x": ui.slider("offset x (light-s)", p["offset_x"], -5, 5, 0.1, ".1f"),
+        "offset_y": ui.slider("offset y (light-s)", p["offset_y"], -5, 5, 0.1, ".1f"),
+        "t_obs": ui.slider("t_obs (s)", p["t_obs"], -5, 5, 0.05),
+        "cone": ui.check("light cone", p["cone"]),
+        "rays": ui.check("light rays", p["rays"]),
+        "projection": ui.check("apparent shape (projection)", p["projection"]),
+        "horizon": ui.check("Rindler horizon", p["horizon"]),
     }
 
     def apply(fw, d):
@@ -442,7 +485,7 @@ def explore_lightcone(**params):
             ctl["alpha"].max = _alpha_max(_rear_extent(body))
         _show_motion_controls(ctl, ("speed", "azimuth"))
 
-    ex = _finish("Past light cone of the observer", c, base, update, apply,
+    ex = _finish("lightcone", "Past light cone of the observer", c, base, update, apply,
                  on_change=on_change)
     if isinstance(ex, Explorer):
         _show_motion_controls(ex.controls, ("speed", "azimuth"))
@@ -523,18 +566,19 @@ def explore_doppler(**params):
         return d
 
     data = update(p)
+    ui = _Controls()
     c = {
-        "speed": _slider("speed |β| (c)", p["speed"], 0.0, 0.99, 0.01),
-        "azimuth": _slider("direction (deg)", p["azimuth"], -180, 180, 1, ".0f"),
-        "elevation": _slider("elevation (deg)", p["elevation"], -90, 90, 1, ".0f"),
-        "offset_y": _slider("offset y (light-s)", p["offset_y"], -10, 10, 0.1, ".1f"),
-        "t_obs": _slider("t_obs (s)", p["t_obs"], -20, 20, 0.1, ".1f"),
-        "lambda_source": _slider("source λ (nm)", p["lambda_source"], 380, 780, 5, ".0f"),
-        "searchlight": _check("searchlight brightness (D³)", p["searchlight"]),
+        "speed": ui.slider("speed |β| (c)", p["speed"], 0.0, 0.99, 0.01),
+        "azimuth": ui.slider("direction (deg)", p["azimuth"], -180, 180, 1, ".0f"),
+        "elevation": ui.slider("elevation (deg)", p["elevation"], -90, 90, 1, ".0f"),
+        "offset_y": ui.slider("offset y (light-s)", p["offset_y"], -10, 10, 0.1, ".1f"),
+        "t_obs": ui.slider("t_obs (s)", p["t_obs"], -20, 20, 0.1, ".1f"),
+        "lambda_source": ui.slider("source λ (nm)", p["lambda_source"], 380, 780, 5, ".0f"),
+        "searchlight": ui.check("searchlight brightness (D³)", p["searchlight"]),
     }
     fixed = {k: p[k] for k in ("shape", "size", "resolution", "offset_x", "offset_z")}
-    return _finish("Doppler colour of a moving sphere", c, _doppler_figure(data), update,
-                   _apply_doppler, fixed=fixed)
+    return _finish("doppler", "Doppler colour of a moving sphere", c, _doppler_figure(data),
+                   update, _apply_doppler, fixed=fixed)
 
 
 # --------------------------------------------------------------------------- camera
@@ -596,25 +640,26 @@ def explore_camera(**params):
         return U.update_camera(q)
 
     data = update(p)
+    ui = _Controls()
     c = {
-        "shape": _dropdown("body", ("sphere", "cube", "icosahedron", "torus", "cone"),
+        "shape": ui.dropdown("body", ("sphere", "cube", "icosahedron", "torus", "cone"),
                            p["shape"]),
-        "size": _slider("size (light-s)", p["size"], 0.1, 3.0, 0.05),
-        "speed": _slider("speed |β| (c)", p["speed"], 0.0, 0.99, 0.01, continuous=False),
-        "azimuth": _slider("direction (deg)", p["azimuth"], -180, 180, 1, ".0f",
+        "size": ui.slider("size (light-s)", p["size"], 0.1, 3.0, 0.05),
+        "speed": ui.slider("speed |β| (c)", p["speed"], 0.0, 0.99, 0.01, continuous=False),
+        "azimuth": ui.slider("direction (deg)", p["azimuth"], -180, 180, 1, ".0f",
                            continuous=False),
-        "offset_y": _slider("offset y (light-s)", p["offset_y"], 1.5, 20, 0.1, ".1f",
+        "offset_y": ui.slider("offset y (light-s)", p["offset_y"], 1.5, 20, 0.1, ".1f",
                             continuous=False),
-        "t_obs": _slider("t_obs (s)", p["t_obs"], -20, 20, 0.1, ".1f", continuous=False),
-        "projection": _dropdown("projection", ("angular", "pinhole"), p["projection"]),
-        "doppler": _check("Doppler colour", p["doppler"]),
-        "searchlight": _check("searchlight brightness", p["searchlight"]),
-        "silhouette": _check("silhouette + fitted circle", p["silhouette"]),
+        "t_obs": ui.slider("t_obs (s)", p["t_obs"], -20, 20, 0.1, ".1f", continuous=False),
+        "projection": ui.dropdown("projection", ("angular", "pinhole"), p["projection"]),
+        "doppler": ui.check("Doppler colour", p["doppler"]),
+        "searchlight": ui.check("searchlight brightness", p["searchlight"]),
+        "silhouette": ui.check("silhouette + fitted circle", p["silhouette"]),
     }
     fixed = {k: p[k] for k in ("resolution", "elevation", "offset_x", "offset_z",
                                "lambda_source")}
-    return _finish("What the camera sees", c, _camera_figure(data), update, _apply_camera,
-                   fixed=fixed)
+    return _finish("camera", "What the camera sees", c, _camera_figure(data), update,
+                   _apply_camera, fixed=fixed)
 
 
 # --------------------------------------------------------------------------- Born-rigid
@@ -727,16 +772,17 @@ def explore_born_rigid(**params):
         return d
 
     data = update(p)
+    ui = _Controls()
     c = {
-        "alpha": _slider("α (1/s)", p["alpha"], 0.05, 3.0, 0.01),
-        "v0": _slider("v0 (c)", p["v0"], -0.95, 0.95, 0.01),
-        "length": _slider("length (light-s)", p["length"], 0.0,
+        "alpha": ui.slider("α (1/s)", p["alpha"], 0.05, 3.0, 0.01),
+        "v0": ui.slider("v0 (c)", p["v0"], -0.95, 0.95, 0.01),
+        "length": ui.slider("length (light-s)", p["length"], 0.0,
                           _length_max(p["alpha"]), 0.01),
-        "offset_y": _slider("offset y (light-s)", p["offset_y"], -5, 5, 0.1, ".1f"),
-        "t_obs": _slider("t_obs (s)", p["t_obs"], -10, 10, 0.05),
-        "seen": _check("seen (light-travel delay)", p["seen"]),
-        "measured": _check("measured (same lab time)", p["measured"]),
-        "horizon": _check("horizon and threshold", p["horizon"]),
+        "offset_y": ui.slider("offset y (light-s)", p["offset_y"], -5, 5, 0.1, ".1f"),
+        "t_obs": ui.slider("t_obs (s)", p["t_obs"], -10, 10, 0.05),
+        "seen": ui.check("seen (light-travel delay)", p["seen"]),
+        "measured": ui.check("measured (same lab time)", p["measured"]),
+        "horizon": ui.check("horizon and threshold", p["horizon"]),
     }
 
     def on_change(ex, change):
@@ -744,8 +790,8 @@ def explore_born_rigid(**params):
         if change["owner"] is ctl["alpha"]:
             ctl["length"].max = _length_max(ctl["alpha"].value)
 
-    return _finish("Born-rigid rod", c, _born_rigid_figure(data), update, _apply_born_rigid,
-                   on_change=on_change)
+    return _finish("born-rigid", "Born-rigid rod", c, _born_rigid_figure(data), update,
+                   _apply_born_rigid, on_change=on_change)
 
 
 def _length_max(alpha):

@@ -70,6 +70,7 @@ def measure_step_latency(n=64, repeats=20, details=False):
     True
     """
     from . import updates as U
+    from ._figure import record_messages
     from .explore import Explorer, explore_shape
 
     n = int(n)
@@ -83,7 +84,7 @@ def measure_step_latency(n=64, repeats=20, details=False):
     ex = explore_shape(resolution=n, speed=0.9, t_obs=-3.0)
     assert isinstance(ex, Explorer)
     comm = _recording_comm()
-    ex.figure.comm = comm
+    record_messages(ex.figure, comm)         # as to a browser whose figure listens
     slider = ex.controls["t_obs"]
     values = np.linspace(-3.0, 3.0, repeats + 1)[1:]
     steps, compute, update = [], [], []
