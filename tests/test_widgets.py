@@ -321,7 +321,8 @@ def test_explorer_figure_first_message_holds_every_trace(kind, comms):
     from relcourse.widgets._figure import plotly_bundle
 
     bundle, key = plotly_bundle()
-    assert len(state["_esm"]) < 20_000 and "plotly" in key
+    assert len(state["_esm"]) < 20_000 and "export default" in state["_esm"]
+    assert "plotly" in key
     assert state["_bundle_key"] == key
     assert any(bytes(b) == bundle for b in sent[0][3])
     assert len(bundle) > 1_000_000                  # plotly.js is inside
