@@ -13,9 +13,15 @@ takes a motion (:class:`~relcourse.Inertial`, :class:`~relcourse.BornRigid`, or 
 
 ``method`` selects the route: ``"auto"`` (the default) uses the motion's exact closed form
 when it has one and the root finder otherwise; ``"exact"`` insists on the closed form;
-``"solve"`` always uses the vectorised safeguarded Newton iteration on the strictly
-decreasing residual :math:`g(t) = t_{obs} - t - |\mathbf x(t)|`, which needs only
-``position`` and ``velocity``.
+``"solve"`` always uses a vectorised safeguarded Newton iteration on the light-cone
+residual in the delay :math:`\tau = t_{obs} - t_{em}`,
+:math:`h(\tau) = \tau - |\mathbf x(t_{obs} - \tau)|` (strictly increasing). For your own
+motion it needs only ``position`` and ``velocity``, and its accuracy is then limited by the
+condition number :math:`1/(1 - \mathbf n\cdot\mathbf v)` of the problem: when its error
+bound would exceed ``1e-8`` of the scale (a point approaching at nearly c) it raises
+:class:`~relcourse.RelativityError` instead of returning a number without 8 correct
+digits. The library's motions give it a residual without that cancellation
+(docs/numerics.md), so for them ``"solve"`` is as accurate as the closed form.
 
 Points that are not yet visible (behind a visibility horizon, see
 :class:`~relcourse.BornRigid`) give NaN in the results and False in :func:`visible`.
@@ -33,20 +39,28 @@ __all__ = [
 
 import numpy as np
 
-from .errors import RelativityError, as_times
-from .kinematics import _one_minus_sumsq
-from .motion import EmissionEvent, Motion
+from .errors import as_real_array, as_times, broadcast_checked
+from .motion import (
+    EmissionEvent,
+    Motion,
+    _check_conditioning,
+    _solve_delay,
+    one_minus_n_dot_v,  # noqa: F401  (re-exported for compatibility)
+)
 
 _METHODS = ("auto", "exact", "solve")
-_EPS = np.finfo(float).eps
 
 
-def _prepare(motion, xp, t_obs):
+def _check_motion(motion):
     if not isinstance(motion, Motion):
         raise TypeError(
             f"motion: must be a relcourse Motion (Inertial, BornRigid, Worldline, ...); "
             f"got {type(motion).__name__}"
         )
+
+
+def _prepare(motion, xp, t_obs):
+    _check_motion(motion)
     xp = motion.check_points(xp)
     t_b, xp_b = as_times("t_obs", t_obs, xp)
     # Materialise broadcast views only when broadcasting happened (no copy otherwise).
@@ -55,109 +69,58 @@ def _prepare(motion, xp, t_obs):
     return xp, t_obs
 
 
-def one_minus_n_dot_v(x_em, v):
-    r"""``1 - n . v`` with n = -x/|x| (towards the observer), without cancellation.
-
-    For :math:`\mathbf v\cdot\mathbf n > 0` it uses
-    :math:`(1/\gamma^2 + |\mathbf v\times\mathbf n|^2)/(1 + \mathbf v\cdot\mathbf n)`
-    (NUMERICS.md). A point exactly at the observer has no direction; it gets 1.
-    """
-    r = np.linalg.norm(x_em, axis=-1)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        n = -x_em / r[..., None]
-    vn = np.einsum("...i,...i->...", v, n)
-    cross = np.cross(v, n)
-    cross2 = np.einsum("...i,...i->...", cross, cross)
-    inv_g2 = _one_minus_sumsq(v)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        out = np.where(vn > 0, (inv_g2 + cross2) / (1.0 + vn), 1.0 - vn)
-    return np.where(r > 0, out, 1.0)
+def _visible_mask(motion, xp, t_obs):
+    fv = motion.first_visible(xp)
+    label = f"{type(motion).__name__}.first_visible"
+    arr = as_real_array(label, fv)
+    try:
+        arr = np.broadcast_to(arr, t_obs.shape)
+    except ValueError:
+        raise ValueError(
+            f"{label} returned shape {arr.shape}; it must return shape {xp.shape[:-1]}"
+        ) from None
+    if np.isnan(arr).any():
+        raise ValueError(f"{label} returned NaN; use -inf for 'always visible'")
+    return t_obs > arr
 
 
-def _solve(motion, xp, t_obs, visible, max_iter=200):
-    """Safeguarded vectorised Newton on g(t) = t_obs - t - |x(t)| for visible points."""
-    t_em = np.full(t_obs.shape, np.nan)
-    idx = np.flatnonzero(visible.ravel())
-    if idx.size == 0:
-        return t_em
-    P = xp.reshape(-1, 3)[idx]
-    T = t_obs.ravel()[idx]
+def _solve_event(motion, xp, t_obs):
+    """emission data by the solver, for the visible points (NaN for the others)."""
+    vis = _visible_mask(motion, xp, t_obs)
+    shape = t_obs.shape
+    t_em = np.full(shape, np.nan)
+    x_em = np.full((*shape, 3), np.nan)
+    v_em = np.full((*shape, 3), np.nan)
+    omnv = np.full(shape, np.nan)
+    gam = np.full(shape, np.nan)
+    idx = np.flatnonzero(vis.reshape(-1))
+    if idx.size:
+        P = xp.reshape(-1, 3)[idx]
+        T = t_obs.reshape(-1)[idx]
+        problem = motion._delay_problem(P, T)
+        tau, bound = _solve_delay(problem)
+        _check_conditioning(motion, bound, tau, T, P)
+        te, x, v, om, g = problem.event(tau)
+        t_em.reshape(-1)[idx] = te
+        x_em.reshape(-1, 3)[idx] = x
+        v_em.reshape(-1, 3)[idx] = v
+        omnv.reshape(-1)[idx] = om
+        gam.reshape(-1)[idx] = g
+    return EmissionEvent._raw(t_obs, t_em, x_em, v_em, omnv, gam, vis)
 
-    def g_and_dg(t):
-        x = motion.position(P_act, t)
-        v = motion.velocity(P_act, t)
-        if np.any(~(_one_minus_sumsq(v) > 0)):
-            raise RelativityError(
-                f"velocity: {type(motion).__name__} returned a speed |v| >= 1 (or NaN); "
-                "every speed must be < 1 (c = 1)"
-            )
-        r = np.linalg.norm(x, axis=-1)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            radial = np.where(r > 0, np.einsum("...i,...i->...", x, v) / r, 0.0)
-        return T_act - t - r, -1.0 - radial, r
 
-    # Bracket: hi = t_obs (g <= 0); lo found by doubling the look-back step.
-    P_act, T_act = P, T
-    g_hi, _, r_now = g_and_dg(T)
-    hi = T.copy()
-    step = np.maximum(r_now, 1.0)
-    lo = T - r_now
-    g_lo, _, _ = g_and_dg(lo)
-    for _ in range(1100):
-        need = ~(g_lo > 0) & (g_hi < 0)
-        if not need.any():
-            break
-        P_act, T_act = P[need], T[need]
-        lo_n = T_act - step[need]
-        if not np.isfinite(lo_n).all() or np.abs(lo_n).max() > 1e300:
-            break
-        g_n, _, _ = g_and_dg(lo_n)
-        ok = g_n > 0
-        sel = np.flatnonzero(need)
-        hi[sel[~ok]] = lo_n[~ok]
-        g_hi[sel[~ok]] = g_n[~ok]
-        lo[sel] = lo_n
-        g_lo[sel] = g_n
-        step[sel] *= 2.0
-    failed = ~(g_lo > 0) & (g_hi < 0)
-    if failed.any():
-        raise RelativityError(
-            f"emission_time(method='solve'): could not bracket the emission time of "
-            f"{int(failed.sum())} point(s): the worldline stays outside the past light cone "
-            f"as far back as float64 reaches. Near a visibility horizon use method='exact'."
+def _emission(motion, xp, t_obs, method):
+    """The emission data as an event whose arrays are fresh and writable (internal)."""
+    if method not in _METHODS:
+        raise ValueError(f"method: must be one of {_METHODS}; got {method!r}")
+    xp, t_obs = _prepare(motion, xp, t_obs)
+    if method == "exact" and not motion.has_closed_form:
+        raise ValueError(
+            f"method: {type(motion).__name__} has no closed form; use method='solve'"
         )
-    # Newton from the side where g <= 0, falling back to bisection outside [lo, hi].
-    t = np.where(g_hi == 0, hi, np.where(-g_lo < g_hi, lo, hi))
-    done = g_hi == 0
-    scale = np.abs(T) + np.abs(lo) + 1.0
-    P_act, T_act = P, T
-    for _ in range(max_iter):
-        act = ~done
-        if not act.any():
-            break
-        P_act, T_act = P[act], T[act]
-        ta = t[act]
-        g, dg, _ = g_and_dg(ta)
-        if np.any(dg >= 0):
-            raise RelativityError(
-                "velocity: a point moves at |v| >= 1 along the line of sight; every "
-                "speed must be < 1 (c = 1)"
-            )
-        la, ha = lo[act], hi[act]
-        la = np.where(g > 0, ta, la)
-        ha = np.where(g <= 0, ta, ha)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            tn = ta - g / dg
-        outside = ~((tn > la) & (tn < ha))
-        tn = np.where(outside, 0.5 * (la + ha), tn)
-        tol = 4 * _EPS * scale[act]
-        conv = (np.abs(tn - ta) <= tol) | (g == 0) | (ha - la <= tol)
-        lo[act], hi[act] = la, ha
-        t[act] = np.where(g == 0, ta, tn)
-        sel = np.flatnonzero(act)
-        done[sel[conv]] = True
-    t_em.ravel()[idx] = t
-    return t_em
+    if method != "solve" and motion.has_closed_form:
+        return motion._emission_exact(xp, t_obs)
+    return _solve_event(motion, xp, t_obs)
 
 
 def emission_event(motion, xp, t_obs, method="auto"):
@@ -169,12 +132,20 @@ def emission_event(motion, xp, t_obs, method="auto"):
     xp : array_like, shape (..., 3)
         Proper offsets of the body points.
     t_obs : float or array_like
-        Observation times, broadcasting with ``xp[..., 0]``.
+        Observation times, broadcasting with ``xp[..., 0]`` (the broadcast result may
+        hold at most ``relcourse.errors.MAX_POINTS`` points).
     method : {"auto", "exact", "solve"}
 
     Returns
     -------
     EmissionEvent
+        With read-only arrays.
+
+    Raises
+    ------
+    RelativityError
+        Inputs outside the supported ranges (docs/numerics.md), or ``method="solve"`` on
+        an ill-conditioned problem (see the module docstring).
 
     Examples
     --------
@@ -183,28 +154,7 @@ def emission_event(motion, xp, t_obs, method="auto"):
     >>> float(ev.t_em), ev.x_em.tolist(), bool(ev.visible)
     (0.666666..., [0.333333..., 0.0, 0.0], True)
     """
-    if method not in _METHODS:
-        raise ValueError(f"method: must be one of {_METHODS}; got {method!r}")
-    xp, t_obs = _prepare(motion, xp, t_obs)
-    if method == "exact" and not motion.has_closed_form:
-        raise ValueError(
-            f"method: {type(motion).__name__} has no closed form; use method='solve'"
-        )
-    if method != "solve" and motion.has_closed_form:
-        return motion._emission_exact(xp, t_obs)
-    vis = t_obs > motion.first_visible(xp)
-    t_em = _solve(motion, xp, t_obs, vis)
-    t_safe = np.where(vis, t_em, 0.0)
-    x_em = motion.position(xp, t_safe)
-    v_em = motion.velocity(xp, t_safe)
-    omnv = one_minus_n_dot_v(x_em, v_em)
-    g = 1.0 / np.sqrt(_one_minus_sumsq(v_em))
-    nan = ~vis
-    x_em[nan] = np.nan
-    v_em[nan] = np.nan
-    omnv = np.where(nan, np.nan, omnv)
-    g = np.where(nan, np.nan, g)
-    return EmissionEvent(t_obs, t_em, x_em, v_em, omnv, g, vis)
+    return _emission(motion, xp, t_obs, method)._freeze()
 
 
 def emission_time(motion, xp, t_obs, method="auto"):
@@ -228,7 +178,7 @@ def emission_time(motion, xp, t_obs, method="auto"):
     Notes
     -----
     For an inertial body this is the paper's eq. (extra1) (the minus root), solved in the
-    cancellation-free form of NUMERICS.md.
+    cancellation-free form of docs/numerics.md.
 
     Examples
     --------
@@ -237,7 +187,7 @@ def emission_time(motion, xp, t_obs, method="auto"):
     >>> float(rc.emission_time(m, [0, 0, 0], 1.0))
     0.666666...
     """
-    return emission_event(motion, xp, t_obs, method).t_em
+    return _emission(motion, xp, t_obs, method).t_em
 
 
 def apparent_position(motion, xp, t_obs, method="auto"):
@@ -270,7 +220,7 @@ def apparent_position(motion, xp, t_obs, method="auto"):
     >>> rc.apparent_position(m, [0, 0, 0], -2.0)     # 0.6 * -2 / 0.4
     array([-3.,  0.,  0.])
     """
-    return emission_event(motion, xp, t_obs, method).x_em
+    return _emission(motion, xp, t_obs, method).x_em
 
 
 def apparent_velocity(motion, xp, t_obs, method="auto"):
@@ -294,7 +244,7 @@ def apparent_velocity(motion, xp, t_obs, method="auto"):
     >>> float(rc.apparent_velocity(m, [0, 0, 0], -1.0)[0])   # 0.8 / 0.2
     4.0...
     """
-    ev = emission_event(motion, xp, t_obs, method)
+    ev = _emission(motion, xp, t_obs, method)
     return ev.v_em / ev.one_minus_nv[..., None]
 
 
@@ -321,7 +271,7 @@ def doppler_factor(motion, xp, t_obs, method="auto"):
     >>> float(rc.doppler_factor(m, [0, 0, 0], 5.0))      # sqrt(0.4/1.6)
     0.5...
     """
-    ev = emission_event(motion, xp, t_obs, method)
+    ev = _emission(motion, xp, t_obs, method)
     return 1.0 / (ev.gamma_em * ev.one_minus_nv)
 
 
@@ -337,7 +287,7 @@ def apparent_separation(motion, xp_a, xp_b, t_obs, method="auto"):
         \Delta\mathbf x = \Delta\mathbf p - \boldsymbol\beta\,\Delta\tau ,
 
     (:math:`\mathbf p` the actual positions at ``t_obs``, :math:`s` the square roots of the
-    discriminants, NUMERICS.md), so no digits are lost at large :math:`|t_{obs}|`, where a
+    discriminants, docs/numerics.md), so no digits are lost at large :math:`|t_{obs}|`, where a
     plain difference of two large apparent positions would cancel.
 
     Parameters
@@ -367,22 +317,19 @@ def apparent_separation(motion, xp_a, xp_b, t_obs, method="auto"):
     """
     if method not in _METHODS:
         raise ValueError(f"method: must be one of {_METHODS}; got {method!r}")
+    _check_motion(motion)
     xa = motion.check_points(xp_a)
     xb = motion.check_points(xp_b)
-    try:
-        shape = np.broadcast_shapes(xa.shape, xb.shape)
-    except ValueError as exc:
-        raise ValueError(
-            f"xp_b: shape {xb.shape} does not broadcast with xp_a's shape {xa.shape}"
-        ) from exc
+    broadcast_checked(("xp_a", xa.shape[:-1]), ("xp_b", xb.shape[:-1]))
+    shape = np.broadcast_shapes(xa.shape, xb.shape)
     xa, xb = np.broadcast_to(xa, shape), np.broadcast_to(xb, shape)
     t_obs_arr, xa = as_times("t_obs", t_obs, xa)
     xb = np.broadcast_to(xb, xa.shape)
     exact_diff = getattr(motion, "_separation_exact", None)
     if method != "solve" and exact_diff is not None:
         return exact_diff(np.array(xa), np.array(xb), np.array(t_obs_arr))
-    ea = emission_event(motion, xa, t_obs_arr, method).x_em
-    eb = emission_event(motion, xb, t_obs_arr, method).x_em
+    ea = _emission(motion, xa, t_obs_arr, method).x_em
+    eb = _emission(motion, xb, t_obs_arr, method).x_em
     return eb - ea
 
 
@@ -401,4 +348,4 @@ def visible(motion, xp, t_obs):
     True
     """
     xp, t_obs = _prepare(motion, xp, t_obs)
-    return t_obs > motion.first_visible(xp)
+    return _visible_mask(motion, xp, t_obs)

@@ -36,52 +36,222 @@ __all__ = ["BornRigid", "EqualAcceleration", "proper_length"]
 
 import numpy as np
 
-from .errors import RelativityError, as_points, as_times, as_vector3, check_positive
+from .errors import (
+    MAX_COORDINATE,
+    RelativityError,
+    _Immutable,
+    as_points,
+    as_real_scalar,
+    as_times,
+    as_vector3,
+    broadcast_checked,
+    check_finite,
+    check_positive,
+    frozen,
+)
 from .kinematics import _one_minus_sumsq
-from .motion import EmissionEvent, Motion
+from .motion import EmissionEvent, Motion, _check_conditioning, _solve_delay
 
 _EPS = np.finfo(float).eps
 
+#: Supported range of the dimensionless products alpha*|t|, alpha*|x0|, alpha*|xp|:
+#: within it no square of the engine's alpha-scaled quantities leaves float64.
+MAX_ALPHA_SCALE = 1e150
+
 
 def _check_v0(v0):
-    try:
-        arr = np.asarray(v0, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"v0: must be a real scalar (the x-velocity); got {v0!r}") from exc
-    if arr.ndim != 0:
-        raise ValueError(
-            f"v0: must be a scalar (the initial x-velocity of the reference point); "
-            f"got shape {arr.shape}"
-        )
-    v = float(arr)
-    if not np.isfinite(v):
-        raise RelativityError(f"v0: must be finite with |v0| < 1 (c = 1); got {v!r}")
+    v = as_real_scalar("v0", v0)
     if not abs(v) < 1.0:
         raise RelativityError(f"v0: |v0| must be < 1 (c = 1); got v0 = {v!r}")
     return v
 
 
-class _Hyperbolic(Motion):
+def _hyp(a, b, fast):
+    """sqrt(a^2 + b^2): plain (3x faster than hypot) where no square can under/overflow."""
+    return np.sqrt(a * a + b * b) if fast else np.hypot(a, b)
+
+
+def _hyp_checked(a, b):
+    """hypot(a, b) for b >= 0, by the plain formula when every square stays in range."""
+    if a.size == 0:
+        return np.hypot(a, b)
+    m = np.maximum(np.abs(a), b)
+    if float(m.min()) >= 1e-150 and float(m.max()) <= 1e150:
+        return np.sqrt(a * a + b * b)
+    return np.hypot(a, b)
+
+
+def _one_minus_nv(x, vx, r, rho, a1, hyp):
+    """1 - n.v for v = (vx, 0, 0), n = -x_vec/r, without cancellation or under/overflow.
+
+    With xh = x/r, rh = rho/r: approaching (x vx < 0) it is
+    (xh^2 (1 - vx^2) + rh^2) / (1 - xh vx), 1 - vx^2 = (a1/hyp)^2 exactly; receding
+    1 + xh vx. A point at the observer (r = 0) gets 1.
+    """
+    with np.errstate(divide="ignore", invalid="ignore"):
+        xh = x / r
+        rh = rho / r
+        xv = xh * vx
+        q = xh * (a1 / hyp)
+        out = np.where(xv < 0, (q * q + rh * rh) / (1.0 - xv), 1.0 + xv)
+    if not np.all(r > 0):
+        out = np.where(r > 0, out, 1.0)
+    return out
+
+
+class _HyperbolicDelay:
+    """The light-cone residual h(tau) = tau - |x_em| of points on Rindler hyperbolae.
+
+    With s = alpha t + u0 and X = sqrt(a1^2 + s^2) (alpha-scaled hyperbola coordinates),
+    indices 1 at t_obs and 0 at t_em = t_obs - tau, the displacement over the delay is
+    D = tau (s1 + s0)/(X1 + X0) and the interval tau^2 - D^2 = tau^2 * 2 (a1^2 + K) /
+    (X1 + X0)^2 with K = X1 X0 - s1 s0 (formed without cancellation). Then
+    h = (tau^2 - D^2 + 2 p_x D - |p|^2) / (tau + |x_em|), p the position at t_obs, so
+    no term of size tau cancels (docs/numerics.md). Arrays are flat (N,).
+    """
+
+    def __init__(self, m, a1, l_eff, sx, y, z, t_obs, rho, fast):
+        self.m, self.fast = m, fast
+        self.a1, self.sx, self.t_obs, self.y, self.z, self.rho = a1, sx, t_obs, y, z, rho
+        s1 = m.alpha * t_obs + m._u0
+        X1 = _hyp(a1, s1, fast)
+        inv = 1.0 / (m.gamma0 + X1)
+        tt = t_obs * ((s1 + m._u0) * inv)
+        # rounding of p_x: its terms may cancel (a point passing the observer), and so
+        # may alpha t + 2 u0 (the return to x0 after turning round)
+        perr = np.abs(t_obs) * ((np.abs(s1) + 3.0 * abs(m._u0)) * inv) + np.abs(sx)
+        if l_eff is None:
+            self.px = sx + tt
+        else:
+            lt = l_eff * ((1.0 + a1) * inv)
+            self.px = (sx + lt) + tt
+            perr += np.abs(lt)
+        self.perr = (6.0 * _EPS) * perr
+        self.s1, self.X1 = s1, X1
+        self._p_norm = None
+
+    @property
+    def p_norm(self):
+        """|x(t_obs)| of each point (computed on first use)."""
+        if self._p_norm is None:
+            self._p_norm = _hyp_checked(self.px, self.rho)
+        return self._p_norm
+
+    def evaluate(self, tau, sel=None, s0=None, X0=None):
+        """h, dh = 1 - n.v, the rounding bound of h, and x_em, v_x, X at emission."""
+        def tk(a):
+            return a if sel is None else a[sel]
+
+        a1, s1, X1, px, rho, perr = (tk(v) for v in (
+            self.a1, self.s1, self.X1, self.px, self.rho, self.perr))
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            if s0 is None:
+                s0 = s1 - self.m.alpha * tau
+                X0 = _hyp(a1, s0, self.fast)
+            Xs = X1 + X0
+            f = (s1 + s0) / Xs
+            D = tau * f
+            ss = s1 * s0
+            a1sq = a1 * a1
+            pos = ss > 0
+            if pos.all():
+                K = a1sq * ((s1 * s1 + s0 * s0 + a1sq) / (X1 * X0 + ss))
+            elif not pos.any():
+                K = X1 * X0 - ss
+            else:
+                K = np.where(pos, a1sq * ((s1 * s1 + s0 * s0 + a1sq) / (X1 * X0 + ss)),
+                             X1 * X0 - ss)
+            cI = 2.0 * ((a1sq + K) / Xs) / Xs
+            xe = px - D
+            r = _hyp_checked(xe, rho)
+            den = tau + r
+            q = tau / den
+            hI = (tau * q) * cI
+            px2 = 2.0 * px
+            pn = tk(self.p_norm)
+            hP = pn * (pn / den)
+            h = (hI - hP) + px2 * (f * q)
+            # 2 |p_x| q bounds the term 2 p_x D / den with its rounding (s1 + s0 may cancel)
+            err = (4.0 * _EPS) * ((hI + np.abs(px2) * q) + hP) + perr
+            vx = s0 / X0
+        dh = _one_minus_nv(xe, vx, r, rho, a1, X0)
+        return h, dh, err, xe, vx, X0
+
+    def check_closed_form(self, tau, s0, X0):
+        """The light-cone residual check of a closed-form root (all points).
+
+        A root is accepted when (1) the closed form's own rounding, about
+        eps (|s0| + X0 + |u0| + gamma0) / alpha in time (the alpha-scaled variables),
+        is within a few ulp of the problem's scale, so that the root is as accurate as
+        the data, and (2) the light-cone residual tau - |x_em|, with x_em from the
+        cancellation-free displacement, vanishes to its own rounding. Anything else
+        (tiny alpha, overflow, NaN) is marked ``bad`` for the solver.
+        """
+        m = self.m
+        s1, X1, px, rho, a1 = self.s1, self.X1, self.px, self.rho, self.a1
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            D = tau * ((s1 + s0) / (X1 + X0))
+            xe = px - D
+            r = _hyp_checked(xe, rho)
+            t_abs = np.abs(self.t_obs)
+            scale = (t_abs + tau) + np.abs(px)
+            err_cf = ((np.abs(s0) + X0) + (abs(m._u0) + m.gamma0)) / m.alpha
+            res = np.abs(tau - r)
+            tol = (16.0 * _EPS) * (tau + r) + 4.0 * self.perr
+            good = (err_cf <= 8.0 * scale) & (res <= tol) & (tau >= 0)
+            vx = s0 / X0
+        dh = _one_minus_nv(xe, vx, r, rho, a1, X0)
+        return xe, r, dh, vx, ~good
+
+    def __call__(self, tau, sel):
+        h, dh, err, *_ = self.evaluate(tau, sel)
+        return h, dh, err
+
+    def event(self, tau):
+        _, dh, _, xe, vx, X0 = self.evaluate(tau)
+        n = tau.shape[0]
+        x = np.stack([xe, self.y, self.z], axis=-1)
+        v = np.zeros((n, 3))
+        v[:, 0] = vx
+        return self.t_obs - tau, x, v, dh, X0 / self.a1
+
+    def subset(self, idx):
+        out = object.__new__(_HyperbolicDelay)
+        out.m, out.fast = self.m, self.fast
+        for k in ("a1", "sx", "t_obs", "rho", "y", "z", "px", "perr", "s1", "X1"):
+            setattr(out, k, getattr(self, k)[idx])
+        out._p_norm = None
+        return out
+
+
+class _Hyperbolic(_Immutable, Motion):
     """Shared machinery: points on hyperbolae of the Rindler family along +x.
 
     Subclasses say, per point, ``a1 = 1 + alpha*l`` (the hyperbola's radius times alpha),
-    ``num = l*(2 + alpha*l)`` and the x-shift ``sx`` of the worldline's t = 0 reference.
-    A point then moves on (cancellation-free, NUMERICS.md)
-    ``x(t) = sx + (num + t*(alpha*t + 2*u0)) / (gamma0 + hypot(a1, alpha*t + u0))``.
+    ``l_eff`` (l for a rigid body, 0 for Bell's ships) and the x-shift ``sx`` of the
+    worldline's t = 0 reference. A point then moves on (cancellation-free,
+    docs/numerics.md)
+    ``x(t) = sx + (l_eff (1 + a1) + t (s + u0)) / (gamma0 + hypot(a1, s))``,
+    ``s = alpha t + u0``.
     """
 
     has_closed_form = True
 
     def __init__(self, alpha, v0=0.0, x0=(0.0, 0.0, 0.0)):
-        self.alpha = check_positive("alpha", alpha)
-        self.v0 = _check_v0(v0)
-        self.x0 = as_vector3("x0", x0)
-        v = self.v0
-        self.gamma0 = 1.0 / np.sqrt((1.0 - v) * (1.0 + v))
-        self._u0 = self.gamma0 * v
+        alpha = check_positive("alpha", alpha, limit=MAX_COORDINATE)
+        v = _check_v0(v0)
+        x0 = frozen(np.array(as_vector3("x0", x0), dtype=float))
+        gamma0 = 1.0 / np.sqrt((1.0 - v) * (1.0 + v))
         # e^{+eta} = sqrt((1+v0)/(1-v0)) and e^{-eta}, without cancellation
-        self._ep = self.gamma0 * (1.0 + v)
-        self._em = self.gamma0 * (1.0 - v)
+        self._init(alpha=alpha, v0=v, x0=x0, gamma0=float(gamma0), _u0=float(gamma0 * v),
+                   _ep=float(gamma0 * (1.0 + v)), _em=float(gamma0 * (1.0 - v)))
+        self._check_scale("x0", x0)
+
+    def _key(self):
+        return (self.alpha, self.v0, tuple(self.x0.tolist()))
+
+    def _args(self):
+        return {"alpha": self.alpha, "v0": self.v0, "x0": self.x0}
 
     def __repr__(self):
         return (
@@ -89,15 +259,35 @@ class _Hyperbolic(Motion):
             f"x0={self.x0.tolist()})"
         )
 
+    def _check_scale(self, name, arr):
+        """alpha * |arr| <= MAX_ALPHA_SCALE (arr finite); returns max |arr|."""
+        if arr.size == 0:
+            return 0.0
+        m = max(-float(arr.min()), float(arr.max()))
+        if self.alpha * m > MAX_ALPHA_SCALE:
+            raise RelativityError(
+                f"{name}: alpha*|{name}| = {self.alpha * m:.3g} exceeds the supported range "
+                f"{MAX_ALPHA_SCALE:.0e} of {type(self).__name__} (alpha = {self.alpha:.6g}): "
+                f"|{name}| must be <= {MAX_ALPHA_SCALE / self.alpha:.3g} (docs/numerics.md)"
+            )
+        return m
+
+    def check_points(self, xp):
+        """Validate proper offsets: shape (..., 3), finite, alpha*|xp| <= 1e150."""
+        xp = as_points("xp", xp)
+        self._check_scale("xp", xp)
+        return xp
+
     # --- per-point parameters (subclasses) --------------------------------------------
     def _params(self, xp):  # pragma: no cover - abstract
         raise NotImplementedError
 
     # --- worldline ----------------------------------------------------------------------
-    def _x_and_vx(self, t, a1, num, sx, fast=False):
+    def _x_and_vx(self, t, a1, l_eff, sx, fast=False):
         s = self.alpha * t + self._u0
-        hyp = np.sqrt(a1 * a1 + s * s) if fast else np.hypot(a1, s)
-        x = sx + (num + t * (s + self._u0)) / (self.gamma0 + hyp)
+        hyp = _hyp(a1, s, fast)
+        inv = 1.0 / (self.gamma0 + hyp)
+        x = sx + l_eff * ((1.0 + a1) * inv) + t * ((s + self._u0) * inv)
         return x, s / hyp, hyp
 
     def position(self, xp, t):
@@ -114,8 +304,9 @@ class _Hyperbolic(Motion):
         """
         xp = self.check_points(xp)
         t, xp = as_times("t", t, xp)
-        a1, num, sx = self._params(xp)
-        x, _, _ = self._x_and_vx(t, a1, num, sx)
+        self._check_scale("t", t)
+        a1, l_eff, sx = self._params(xp)
+        x, _, _ = self._x_and_vx(t, a1, l_eff, sx)
         return np.stack(np.broadcast_arrays(x, self.x0[1] + xp[..., 1],
                                             self.x0[2] + xp[..., 2]), axis=-1)
 
@@ -129,45 +320,89 @@ class _Hyperbolic(Motion):
         """
         xp = self.check_points(xp)
         t, xp = as_times("t", t, xp)
-        a1, num, sx = self._params(xp)
-        _, vx, _ = self._x_and_vx(t, a1, num, sx)
+        self._check_scale("t", t)
+        a1, l_eff, sx = self._params(xp)
+        _, vx, _ = self._x_and_vx(t, a1, l_eff, sx)
         out = np.zeros(xp.shape)
         out[..., 0] = vx
         return out
 
+    def rapidity(self, xp, t):
+        r"""Rapidity :math:`\eta = \operatorname{asinh}((\alpha t + \gamma_0 v_0)/(1 + \alpha l))`
+        of each point at lab time ``t``, shape (...): exact where ``v_x`` rounds to 1.
+
+        Examples
+        --------
+        >>> import relcourse as rc
+        >>> float(rc.BornRigid(1.0).rapidity([0, 0, 0], 1e10))     # v rounds to 1
+        23.7189981...
+        """
+        xp = self.check_points(xp)
+        t, xp = as_times("t", t, xp)
+        self._check_scale("t", t)
+        a1, _, _ = self._params(xp)
+        return np.arcsinh((self.alpha * t + self._u0) / a1)
+
     def _horizon(self, sx):
         """t_P + x_P of each worldline: the observer sees it only for t_obs > this."""
-        return sx - self._ep / self.alpha
+        with np.errstate(over="ignore"):
+            return sx - self._ep / self.alpha
+
+    def _delay_problem(self, xp, t_obs):
+        self._check_scale("t_obs", t_obs)
+        a1, l_eff, sx = self._params(xp)
+        a1, l_eff, sx = (np.broadcast_to(v, t_obs.shape) for v in (a1, l_eff, sx))
+        y, z = self.x0[1] + xp[..., 1], self.x0[2] + xp[..., 2]
+        fast = self._fast_hyp(a1, y, z)
+        rho = np.sqrt(y * y + z * z) if fast else np.hypot(y, z)
+        return _HyperbolicDelay(self, a1, self._l_or_none(l_eff), sx, y, z, t_obs, rho, fast)
+
+    def _l_or_none(self, l_eff):
+        return l_eff if isinstance(self, BornRigid) else None
+
+    @staticmethod
+    def _fast_hyp(a1, y, z):
+        """Whether sqrt(a^2 + b^2) is safe for the hyperbola radius and rho = |(y, z)|."""
+        a1min = float(np.min(a1, initial=1.0))
+        ym = max(float(np.max(np.abs(y), initial=0.0)), float(np.max(np.abs(z), initial=0.0)))
+        return a1min > 1e-140 and ym < 1e150
 
     # --- closed-form emission ---------------------------------------------------------
     def _emission_exact(self, xp, t_obs):
-        # NUMERICS.md, in variables scaled by alpha (all O(1) for small alpha):
-        # G = alpha*(t_obs - t_P - x_P), H = alpha*(t_obs - t_P + x_P), a1 = alpha*R,
-        # w = alpha*((x - x_P) + (t - t_P)) solves H w^2 - Q w - G a1^2 = 0, and its
-        # physical root is the one continuous through H = 0 (the other is the future
-        # light cone when H < 0, or negative when H > 0).
+        # docs/numerics.md, in variables scaled by alpha: G = alpha*(t_obs - t_P - x_P),
+        # H = alpha*(t_obs - t_P + x_P), a1 = alpha*R, w = alpha*((x - x_P) + (t - t_P))
+        # solves H w^2 - Q w - G a1^2 = 0; its physical root is the one continuous
+        # through H = 0. The result is then checked with the cancellation-free residual
+        # (_HyperbolicDelay) and, where it fails (tiny alpha: the closed form's rounding
+        # is eps/alpha), recomputed by the safeguarded solver on that residual.
         al = self.alpha
-        a1, num, sx = self._params(xp)
+        t_max = self._check_scale("t_obs", t_obs)
+        shape = t_obs.shape
+        a1, l_eff, sx = (np.broadcast_to(v, shape) for v in self._params(xp))
+        l_eff = self._l_or_none(l_eff)
         y = self.x0[1] + xp[..., 1]
         z = self.x0[2] + xp[..., 2]
         rho2 = y * y + z * z
+        fast_hyp = self._fast_hyp(a1, y, z)
+        rho = np.sqrt(rho2) if fast_hyp else np.hypot(y, z)
         fv = self._horizon(sx)
         vis = t_obs > fv
         all_vis = bool(vis.all())
-        t_eff = t_obs if all_vis else np.where(vis, t_obs, fv + 1.0)
-        # sqrt(a^2 + b^2) instead of hypot (3x faster) unless something could overflow
-        fast = t_obs.size == 0 or bool(
-            al * max(np.max(np.abs(t_eff)), abs(self.x0[0]), np.max(rho2) ** 0.5,
-                     np.max(np.abs(sx))) < 1e100)
-        G = al * (t_eff - fv)
-        H = al * (t_eff + sx) - self._em
-        a1sq = a1 * a1
-        c = G * H - (al * al) * rho2
-        Q = c - a1sq
-        b = (2.0 * al) * np.sqrt(rho2) * a1
-        cp = c + a1sq
-        sqd = np.sqrt(cp * cp + b * b) if fast else np.hypot(cp, b)
+        with np.errstate(over="ignore", invalid="ignore"):
+            t_eff = t_obs if all_vis else np.where(vis, t_obs, fv + 1.0)
+        a1min = float(np.min(a1, initial=1.0))
+        big = al * max(t_max, float(np.max(np.abs(xp), initial=0.0)),
+                       float(np.max(np.abs(self.x0))))
+        fast = big < 1e70 and a1min > 1e-70
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            G = al * (t_eff - fv)
+            H = al * (t_eff + sx) - self._em
+            a1sq = a1 * a1
+            c = G * H - (al * al) * rho2
+            Q = c - a1sq
+            b = (2.0 * al) * rho * a1
+            cp = c + a1sq
+            sqd = _hyp(cp, b, fast)
             neg = Q <= 0
             n_w = sqd + np.abs(Q)          # no cancellation: |Q| <= sqd
             if neg.all():
@@ -176,47 +411,36 @@ class _Hyperbolic(Motion):
                 w = n_w / (2.0 * H)
             else:
                 w = np.where(neg, 2.0 * G * a1sq / n_w, n_w / (2.0 * H))
-            a1sq_w = a1sq / w
-        T_ = 0.5 * (w - a1sq_w)            # alpha (t - t_P) = alpha t + u0
-        X_ = 0.5 * (w + a1sq_w)            # alpha (x - x_P) = hypot(a1, alpha t + u0)
-        t_em = (T_ - self._u0) / al
-        x = sx + (X_ - self.gamma0) / al
-        r = np.sqrt(x * x + rho2)
-        vx = T_ / X_
-        hyp = X_
-        # The closed form's rounding error is about eps*(|T_| + X_ + |u0| + gamma0)/alpha;
-        # where that exceeds the physical scale eps*(|t_obs| + |t| + |x|) (small alpha,
-        # a point passing the observer) polish by Newton on g(t) = t_obs - t - |x(t)|
-        # with the cancellation-free worldline.
-        err_cf = np.abs(T_) + X_ + (abs(self._u0) + self.gamma0)
-        flag = err_cf > 16.0 * al * (np.abs(t_eff) + np.abs(t_em) + r)
-        if flag.any():
-            if flag.mean() > 0.25:
-                t_em, x, vx, hyp, r = self._newton(
-                    flag, t_em, x, vx, hyp, r, err_cf, t_eff, a1, num, sx, rho2, fast)
-            else:
-                shape = flag.shape
-                idx = np.flatnonzero(flag)
-
-                def sub(a):
-                    return np.broadcast_to(a, shape).reshape(-1)[idx]
-
-                out = [np.array(np.broadcast_to(v, shape)) for v in (t_em, x, vx, hyp, r)]
-                part = self._newton(
-                    True, *(sub(v) for v in (t_em, x, vx, hyp, r, err_cf, t_eff, a1, num,
-                                             sx, rho2)), fast)
-                for full, pv in zip(out, part, strict=True):
-                    full.reshape(-1)[idx] = pv
-                t_em, x, vx, hyp, r = out
-        om = _one_minus_nv(x, vx, r, rho2, a1, hyp)
-        gam = hyp / a1
-        shape = t_obs.shape
+            r_w = a1sq / w
+            s0 = 0.5 * (w - r_w)            # alpha (t - t_P) = alpha t + u0
+            X0 = 0.5 * (w + r_w)            # alpha (x - x_P) = hypot(a1, alpha t + u0)
+            tau = t_eff - (s0 - self._u0) / al
+        xf = xp.reshape(-1, 3)
+        fl = np.reshape
+        prob = _HyperbolicDelay(self, fl(a1, -1), None if l_eff is None else fl(l_eff, -1),
+                                fl(sx, -1), fl(y, -1), fl(z, -1), fl(t_eff, -1),
+                                fl(rho, -1), fast_hyp)
+        tau = np.array(tau, dtype=float).reshape(-1)
+        s0, X0 = fl(s0, -1), fl(X0, -1)
+        xe, _, dh, vx, bad = prob.check_closed_form(tau, s0, X0)
+        if not all_vis:
+            bad &= vis.reshape(-1)
+        if bad.any():
+            idx = np.flatnonzero(bad)
+            sub = prob.subset(idx)
+            t_new, bound = _solve_delay(sub, tau0=tau[idx])
+            _check_conditioning(self, bound, t_new, sub.t_obs, xf[idx])
+            _, dh_n, _, xe_n, vx_n, X0_n = sub.evaluate(t_new)
+            tau[idx], dh[idx], xe[idx], vx[idx], X0[idx] = t_new, dh_n, xe_n, vx_n, X0_n
+        t_em = (prob.t_obs - tau).reshape(shape)
+        gam = (X0 / prob.a1).reshape(shape)
+        om = dh.reshape(shape)
         x_em = np.empty((*shape, 3))
-        x_em[..., 0] = x
+        x_em[..., 0] = xe.reshape(shape)
         x_em[..., 1] = y
         x_em[..., 2] = z
         v_em = np.zeros((*shape, 3))
-        v_em[..., 0] = vx
+        v_em[..., 0] = vx.reshape(shape)
         if not all_vis:
             nan = ~vis
             t_em = np.where(nan, np.nan, t_em)
@@ -224,61 +448,7 @@ class _Hyperbolic(Motion):
             v_em[nan] = np.nan
             om = np.where(nan, np.nan, om)
             gam = np.where(nan, np.nan, gam)
-        return EmissionEvent(
-            t_obs=t_obs,
-            t_em=np.asarray(t_em, dtype=float),
-            x_em=x_em,
-            v_em=v_em,
-            one_minus_nv=np.asarray(om, dtype=float),
-            gamma_em=np.asarray(gam, dtype=float),
-            visible=np.asarray(vis),
-        )
-
-    def _newton(self, mask, t, x, vx, hyp, r, err_cf, t_eff, a1, num, sx, rho2, fast,
-                steps=3):
-        """Newton steps on g(t) = t_obs - t - |x(t)| where ``mask``, from the closed form.
-
-        A step is taken only where it is better conditioned than the closed form
-        (eps*(|t_obs| + |t| + |x|)/(1 - n.v) below the closed form's error: near the
-        horizon g is flat and a step would only amplify rounding) and kept only where it
-        lowers |g|.
-        """
-        x, vx, hyp = self._x_and_vx(t, a1, num, sx, fast)
-        r = np.sqrt(x * x + rho2)
-        g = t_eff - t - r
-        om = _one_minus_nv(x, vx, r, rho2, a1, hyp)
-        go = mask & (self.alpha * (np.abs(t_eff) + np.abs(t) + r) <= err_cf * om)
-        for _ in range(steps):
-            with np.errstate(divide="ignore", invalid="ignore"):
-                tn = t + g / om
-            xn, vn, hn = self._x_and_vx(tn, a1, num, sx, fast)
-            rn = np.sqrt(xn * xn + rho2)
-            gn = t_eff - tn - rn
-            ok = go & (np.abs(gn) < np.abs(g))
-            if not ok.any():
-                break
-            t, x, vx, hyp, r, g = (np.where(ok, new, old) for new, old in
-                                   ((tn, t), (xn, x), (vn, vx), (hn, hyp), (rn, r), (gn, g)))
-            go = ok & (np.abs(g) > 4 * _EPS * (np.abs(t_eff) + np.abs(t) + r))
-            if not go.any():
-                break
-            om = _one_minus_nv(x, vx, r, rho2, a1, hyp)
-        return t, x, vx, hyp, r
-
-
-def _one_minus_nv(x, vx, r, rho2, a1, hyp):
-    """1 - n.v for v = (vx, 0, 0), n = -x_vec/r, without cancellation.
-
-    For x*vx < 0 (approaching): (x^2 (1 - vx^2) + rho^2) / (r (r - x vx)), with
-    1 - vx^2 = (a1/hyp)^2 exact. A point at the observer (r = 0) gets 1.
-    """
-    xv = x * vx
-    with np.errstate(divide="ignore", invalid="ignore"):
-        xq = x * (a1 / hyp)
-        out = np.where(xv < 0, (xq * xq + rho2) / (r * (r - xv)), 1.0 + xv / r)
-    if not r.all():
-        out = np.where(r > 0, out, 1.0)
-    return out
+        return EmissionEvent._raw(t_obs, t_em, x_em, v_em, om, gam, np.asarray(vis))
 
 
 class BornRigid(_Hyperbolic):
@@ -300,7 +470,7 @@ class BornRigid(_Hyperbolic):
     Parameters
     ----------
     alpha : float
-        Proper acceleration of the reference point, > 0 (c = 1).
+        Proper acceleration of the reference point, 0 < alpha <= 1e300 (c = 1).
     v0 : float, optional
         x-velocity of the reference point at lab time 0, |v0| < 1.
     x0 : array_like, shape (3,), optional
@@ -310,22 +480,25 @@ class BornRigid(_Hyperbolic):
     ------
     RelativityError
         alpha <= 0 or not finite, |v0| >= 1, v0 or x0 not finite; and later, from any
-        method, a point with 1 + alpha*l <= 0 (it would lie beyond the pivot).
+        method, a point with 1 + alpha*l <= 0 (it would lie beyond the pivot), or a
+        product alpha*|t|, alpha*|x0|, alpha*|xp| above 1e150 (the supported range).
     ValueError
-        x0 is not a 3-vector, v0 is not a scalar.
+        x0 is not a 3-vector, v0 is not a scalar, a value is not a real number.
 
     Notes
     -----
     The paper's eqs. (29)-(36), with eq. (36) as corrected in ERRATA row 43; the length
     limit is its eq. (48) (ERRATA row 44). The emission time is the closed form of
-    NUMERICS.md (the emission condition squared twice is a quadratic in the light-cone
-    coordinate :math:`w = (x - x_P) + (t - t_P)`; its physical root is the one continuous
-    through H = 0), solved in variables scaled by alpha and polished by Newton steps on
-    the cancellation-free worldline wherever the closed form's eps/alpha rounding would
-    exceed the problem's own scale (small alpha); near the horizon, where such a step is
-    ill-conditioned, the closed form is kept. It reduces to the paper's eqs. (37), (40)
-    and (43second) (ERRATA rows 45-56) in their special cases. Not-yet-visible points
-    (t_obs <= :meth:`first_visible`) get NaN and ``visible`` False.
+    docs/numerics.md (the emission condition squared twice is a quadratic in the
+    light-cone coordinate :math:`w = (x - x_P) + (t - t_P)`; its physical root is the one
+    continuous through H = 0), solved in variables scaled by alpha. Every visible result
+    is then checked against a cancellation-free light-cone residual; where the check
+    fails (the closed form's rounding is eps/alpha, so tiny alpha), the point is
+    recomputed by the safeguarded solver on that residual, which tends to the inertial
+    result as alpha -> 0. It reduces to the paper's eqs. (37), (40) and (43second)
+    (ERRATA rows 45-56) in their special cases. Not-yet-visible points
+    (t_obs <= :meth:`first_visible`) get NaN and ``visible`` False. The object is
+    immutable (``x0`` is a read-only copy); equal parameters give equal motions.
 
     Attributes
     ----------
@@ -354,8 +527,10 @@ class BornRigid(_Hyperbolic):
     """
 
     def check_points(self, xp):
-        """Validate proper offsets: shape (..., 3), finite, and 1 + alpha*l > 0."""
+        """Validate proper offsets: shape (..., 3), finite, alpha*|xp| <= 1e150 and
+        1 + alpha*l > 0."""
         xp = as_points("xp", xp)
+        self._check_scale("xp", xp)
         # 1 + alpha*l is monotone in l (also in floating point): test the minimum only.
         if xp.size and not 1.0 + self.alpha * np.min(xp[..., 0]) > 0:
             bad = ~(1.0 + self.alpha * xp[..., 0] > 0)
@@ -370,8 +545,7 @@ class BornRigid(_Hyperbolic):
 
     def _params(self, xp):
         l = xp[..., 0]
-        a1 = 1.0 + self.alpha * l
-        return a1, l * (1.0 + a1), self.x0[0]
+        return 1.0 + self.alpha * l, l, self.x0[0]
 
     @property
     def pivot(self):
@@ -563,12 +737,11 @@ def proper_length(motion, l_rear, l_front, t, frame="rear"):
         raise TypeError(f"motion: must be a relcourse Motion; got {type(motion).__name__}")
     if frame not in _FRAMES:
         raise ValueError(f"frame: must be one of {_FRAMES}; got {frame!r}")
-    lr, lf, tt = np.broadcast_arrays(
-        *(np.asarray(v, dtype=float) for v in (l_rear, l_front, t))
-    )
-    for name, v in (("l_rear", lr), ("l_front", lf), ("t", tt)):
-        if not np.all(np.isfinite(v)):
-            raise RelativityError(f"{name}: must be finite; got a NaN or infinite value")
+    vals = [check_finite(name, v, limit=MAX_COORDINATE)
+            for name, v in (("l_rear", l_rear), ("l_front", l_front), ("t", t))]
+    shape = broadcast_checked(*zip(("l_rear", "l_front", "t"), (v.shape for v in vals),
+                                   strict=True))
+    lr, lf, tt = (np.broadcast_to(v, shape) for v in vals)
     if not np.all(lf > lr):
         raise ValueError("l_front: must be > l_rear (the rear point is the one behind)")
     shape = tt.shape

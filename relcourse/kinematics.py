@@ -129,14 +129,22 @@ def gamma(beta):
 def rapidity(beta):
     r"""Rapidity :math:`\eta = \operatorname{artanh}|\boldsymbol\beta|`.
 
+    .. math:: \eta = \operatorname{asinh}(\gamma|\boldsymbol\beta|)
+
+    computed from the compensated :math:`1 - |\boldsymbol\beta|^2`, so it keeps full
+    accuracy for |beta| near 1 in any direction (artanh of a rounded norm would not).
+
     Examples
     --------
     >>> import relcourse as rc
     >>> round(float(rc.rapidity([0.6, 0, 0])), 12)
     0.69314718056
+    >>> float(rc.rapidity([1 - 2**-53, 0, 0]))            # artanh(1 - 2^-53) = 18.7...
+    18.714973875118524
     """
-    beta, _ = _checked_omb2(beta)
-    return np.arctanh(np.linalg.norm(beta, axis=-1))
+    beta, omb2 = _checked_omb2(beta)
+    b = np.sqrt(np.einsum("...i,...i->...", beta, beta))
+    return np.arcsinh(b / np.sqrt(omb2))
 
 
 def lorentz_matrix(beta):

@@ -261,7 +261,7 @@ def test_bad_inputs():
         rc.emission_time(m, [0, 0, 0], 1.0, method="guess")
     with pytest.raises(TypeError, match="motion"):
         rc.emission_time("not a motion", [0, 0, 0], 1.0)
-    with pytest.raises(ValueError, match="numeric"):
+    with pytest.raises(ValueError, match="real number"):
         rc.apparent_position(m, "abc", 1.0)
 
 
@@ -292,5 +292,5 @@ def test_worldline_faster_than_light_is_rejected():
         lambda xp, t: xp + np.multiply.outer(t, [-2.0, 0, 0]) + [5.0, 0, 0],
         lambda xp, t: np.zeros_like(xp) + np.array([-2.0, 0, 0]),
     )
-    with pytest.raises(rc.RelativityError, match=r"velocity: .*\|v\| >= 1"):
+    with pytest.raises(rc.RelativityError, match=r"velocity function returned a speed \|v\| >= 1"):
         rc.emission_time(w, [0, 0, 0], 0.0, method="solve")
