@@ -30,6 +30,7 @@ from importlib import resources
 import numpy as np
 
 from . import shapes
+from .errors import MAX_COORDINATE, check_count
 from .shapes import Mesh
 
 _EXAMPLES = {"cow": "cow.obj"}
@@ -63,14 +64,16 @@ def read_mesh(path, name=None):
     Mesh
         Vertices and triangles. STL files store every triangle separately; their
         coincident corners are merged so that the mesh is connected. OBJ vertex order
-        is kept. Triangles that collapse to a line or point are dropped.
+        is kept. Triangles that collapse to a line or a point (a repeated corner, or
+        three corners on a line to rounding) are dropped.
 
     Raises
     ------
     FileNotFoundError
         If ``path`` does not exist.
     ValueError
-        Unsupported extension, or a file with no triangles.
+        Unsupported extension, a file with no triangles (or only degenerate ones), or
+        vertex coordinates that are NaN, infinite or beyond 1e300.
 
     Notes
     -----
@@ -105,9 +108,37 @@ def read_mesh(path, name=None):
         tm.merge_vertices(merge_tex=True, merge_norm=True)
         vertices = np.asarray(tm.vertices, dtype=float)
         faces = np.asarray(tm.faces, dtype=np.intp)
+    if name is not None and not isinstance(name, str):
+        raise ValueError(f"name: must be a str; got {type(name).__name__}")
+    if not np.all(np.isfinite(vertices)) or np.max(np.abs(vertices)) > MAX_COORDINATE:
+        raise ValueError(
+            f"path: {p.name!r} has vertex coordinates that are NaN, infinite or beyond "
+            f"{MAX_COORDINATE:g}"
+        )
+    n_file = faces.shape[0]
     s = np.sort(faces, axis=1)
     faces = faces[np.all(s[:, 1:] != s[:, :-1], axis=1)]
+    faces = faces[~_zero_area(vertices, faces)]
+    if faces.shape[0] == 0:
+        raise ValueError(
+            f"path: {p.name!r} contains no triangles: all {n_file} of the file are "
+            f"degenerate (zero area: a repeated or collinear corner)"
+        )
     return Mesh(vertices, faces=faces, name=p.stem if name is None else name)
+
+
+def _zero_area(vertices, faces):
+    """Triangles whose corners coincide or lie on a line (to rounding): the sine of the
+    angle at the first corner is below 8 eps, or an edge has zero length."""
+    big = float(np.max(np.abs(vertices)))
+    v = vertices / big if big > 0 else vertices  # one positive factor keeps every angle
+    a, b, c = (v[faces[:, k]] for k in range(3))
+    e1, e2 = b - a, c - a
+    cr = np.cross(e1, e2)
+    cross2 = np.einsum("ij,ij->i", cr, cr)
+    l1 = np.einsum("ij,ij->i", e1, e1)
+    l2 = np.einsum("ij,ij->i", e2, e2)
+    return ~(cross2 > (8.0 * np.finfo(float).eps) ** 2 * l1 * l2) | (l1 == 0) | (l2 == 0)
 
 
 def write_mesh(mesh, path, digits=6):
@@ -120,7 +151,7 @@ def write_mesh(mesh, path, digits=6):
     path : str or os.PathLike
         ``.obj`` or ``.stl`` (binary STL).
     digits : int, optional
-        Decimal digits of the OBJ coordinates.
+        Decimal digits of the OBJ coordinates, 1 to 17.
 
     Returns
     -------
@@ -140,6 +171,7 @@ def write_mesh(mesh, path, digits=6):
 
     if not isinstance(mesh, Mesh):
         raise ValueError(f"mesh: must be a relcourse Mesh; got {type(mesh).__name__}")
+    digits = check_count("digits", digits, 1, 17)
     if mesh.n_faces == 0:
         raise ValueError(f"mesh: {mesh.name!r} has no faces to write")
     if not np.all(np.isfinite(mesh.vertices)):

@@ -41,32 +41,42 @@ __all__ = [
     "torus",
 ]
 
-import numbers
-
 import numpy as np
 
-from .appearance import emission_event
-from .errors import RelativityError, as_points, as_vector3, check_finite, check_positive
+from . import errors
+from .appearance import _check_motion, emission_event
+from .errors import (
+    MAX_COORDINATE,
+    RelativityError,
+    as_real_array,
+    as_vector3,
+    check_count,
+    check_finite,
+    check_positive,
+    check_size,
+    frozen,
+)
 
 _GOLDEN = (1.0 + np.sqrt(5.0)) / 2.0
+#: Caps of the subdivision parameters (about 1e7 triangles each; errors.MAX_POINTS also
+#: applies, so lowering it lowers these).
+_MAX_CUBE_SUBDIVISIONS = 900
+_MAX_ICOSAHEDRON_SUBDIVISIONS = 700
 
 
 # --------------------------------------------------------------------------- helpers
-def _frozen(arr):
-    arr.flags.writeable = False
-    return arr
-
-
 def _index_array(name, value, width):
-    """Integer connectivity of shape (K, width); None or empty -> shape (0, width)."""
+    """Integer connectivity of shape (K, width), read-only; None or empty -> (0, width)."""
     if value is None:
-        return _frozen(np.zeros((0, width), dtype=np.intp))
+        return frozen(np.zeros((0, width), dtype=np.intp))
+    if isinstance(value, str | bytes):
+        raise ValueError(f"{name}: must be an integer array of shape (K, {width}); got text")
     try:
         arr = np.asarray(value)
-    except (TypeError, ValueError) as exc:  # pragma: no cover - ragged input
+    except (TypeError, ValueError) as exc:  # ragged input
         raise ValueError(f"{name}: must be an integer array of shape (K, {width})") from exc
     if arr.size == 0:
-        return _frozen(np.zeros((0, width), dtype=np.intp))
+        return frozen(np.zeros((0, width), dtype=np.intp))
     if arr.ndim != 2 or arr.shape[1] != width:
         raise ValueError(f"{name}: must have shape (K, {width}); got shape {arr.shape}")
     if arr.dtype.kind == "b" or arr.dtype.kind not in "iuf":
@@ -74,7 +84,7 @@ def _index_array(name, value, width):
     if arr.dtype.kind == "f":
         if not (np.all(np.isfinite(arr)) and np.all(arr == np.round(arr))):
             raise ValueError(f"{name}: must hold integer vertex indices; got non-integers")
-    return _frozen(arr.astype(np.intp))
+    return frozen(arr.astype(np.intp))
 
 
 def _check_indices(name, idx, n_vertices):
@@ -93,16 +103,28 @@ def _check_indices(name, idx, n_vertices):
         raise ValueError(f"{name}: row {k} repeats a vertex index: {idx[k].tolist()}")
 
 
-def _check_count(name, value, minimum):
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise ValueError(f"{name}: must be an integer >= {minimum}; got {value!r}")
-    if value < minimum:
-        raise ValueError(f"{name}: must be an integer >= {minimum}; got {value}")
-    return int(value)
+def _check_count(name, value, minimum, maximum=None):
+    return check_count(name, value, minimum, maximum)
+
+
+#: Largest size or coordinate magnitude a shape constructor accepts for lengths.
+MAX_LENGTH = 1e300
+#: Smallest length, relative to the largest centre coordinate, that float64 can still
+#: resolve into distinct vertices (below it the mesh would collapse).
+MIN_RELATIVE_LENGTH = 1e-9
 
 
 def _check_length(name, value):
-    return check_positive(name, value, error=ValueError)
+    v = check_positive(name, value, error=ValueError, limit=MAX_LENGTH)
+    if v < 1e-300:
+        raise ValueError(f"{name}: must be >= 1e-300 (the supported range); got {v!r}")
+    return v
+
+
+def _check_sizes(what, n_vertices, n_faces=0, n_edges=0):
+    """The sizes a constructor is about to build, against errors.MAX_POINTS."""
+    for n, kind in ((n_vertices, "vertices"), (n_faces, "triangles"), (n_edges, "edges")):
+        check_size(what, n, what=kind)
 
 
 def _grid_faces(n_u, n_v):
@@ -115,15 +137,30 @@ def _grid_faces(n_u, n_v):
     return np.concatenate([np.stack([a, b, c], 1), np.stack([a, c, d], 1)])
 
 
-def _drop_degenerate(vertices, faces, scale):
-    """Remove triangles of (numerically) zero area, e.g. the fans at a sphere's poles."""
-    p = vertices[faces]
-    area2 = np.linalg.norm(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), axis=1)
-    return faces[area2 > 1e-12 * scale * scale]
+def _coincident(vertices, faces):
+    """Triangles (or segments) two of whose corners are exactly the same point."""
+    p = [vertices[faces[:, k]] for k in range(faces.shape[1])]
+    out = (p[0] == p[1]).all(axis=1)
+    for k in range(2, len(p)):
+        out |= (p[k - 1] == p[k]).all(axis=1) | (p[k] == p[0]).all(axis=1)
+    return out
+
+
+def _drop_degenerate(vertices, faces):
+    """Remove triangles that collapse to a line or a point because two corners coincide
+    exactly (the fans at a sphere's poles). An exact test, so it works at any size."""
+    return faces[~_coincident(vertices, faces)]
+
+
+def _axis_normalised(vertices):
+    """Vertices divided by the extent along each axis: a positive diagonal scaling, so
+    every orientation (sign of a determinant) is kept, without under- or overflow."""
+    ext = np.max(np.abs(vertices), axis=0)
+    return vertices / np.where(ext > 0, ext, 1.0)
 
 
 def _signed_volume(vertices, faces):
-    p = vertices[faces]
+    p = _axis_normalised(vertices)[faces]
     return float(np.einsum("ij,ij->i", p[:, 0], np.cross(p[:, 1], p[:, 2])).sum() / 6.0)
 
 
@@ -132,6 +169,36 @@ def _orient_outward(vertices, faces):
     if _signed_volume(vertices, faces) < 0:
         return faces[:, ::-1].copy()
     return faces
+
+
+def _orient_per_face(v, faces):
+    """Orient each triangle of a convex body (centred at the origin) outward."""
+    p = _axis_normalised(v)[faces]
+    normal = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    inward = np.einsum("ij,ij->i", normal, p.sum(axis=1)) < 0
+    faces = faces.copy()
+    faces[inward] = faces[inward][:, ::-1]
+    return faces
+
+
+def _placed(local, center, what, size):
+    """``local + center``, refusing a ``size`` too small to be resolved next to ``center``.
+
+    Adding the centre rounds each vertex by up to eps |center|; below
+    MIN_RELATIVE_LENGTH |center| that would distort the shape by more than 2e-7 of its
+    size (and eventually merge vertices), so it raises instead.
+    """
+    cmax = float(np.max(np.abs(center)))
+    if size < MIN_RELATIVE_LENGTH * cmax:
+        raise ValueError(
+            f"{what}: {size:.6g} is too small to be resolved next to center = "
+            f"{center.tolist()} in float64 (it must be >= {MIN_RELATIVE_LENGTH:g} * "
+            f"|center| = {MIN_RELATIVE_LENGTH * cmax:.3g}); build the body about the origin "
+            f"and put the offset into the motion instead"
+        )
+    v = local + center
+    check_finite(f"center and {what} (the vertices)", v, limit=MAX_COORDINATE)
+    return v
 
 
 def _dedupe(points, scale):
@@ -151,7 +218,8 @@ class Mesh:
     Parameters
     ----------
     vertices : array_like, shape (N, 3)
-        Proper (rest-frame) offsets of the body points from its reference point, N >= 1.
+        Proper (rest-frame) offsets of the body points from its reference point, N >= 1,
+        |components| <= 1e300.
     faces : array_like of int, shape (F, 3), optional
         Triangles (indices into ``vertices``).
     edges : array_like of int, shape (E, 2), optional
@@ -166,19 +234,22 @@ class Mesh:
     Raises
     ------
     ValueError
-        Empty mesh, wrong shapes, indices out of range, a triangle or edge that repeats
-        a vertex, a ``grid_shape`` that does not match N.
+        Empty mesh, wrong shapes, values that are not real numbers, indices out of
+        range, a triangle or edge that repeats a vertex, a ``grid_shape`` that does not
+        match N.
     RelativityError
-        (a ValueError) if a vertex is NaN or infinite.
+        (a ValueError) if a vertex is NaN, infinite or beyond 1e300.
 
     Notes
     -----
-    The arrays are read-only, so meshes can share connectivity safely: the apparent
-    mesh (:func:`apparent`) and :meth:`with_vertices` reuse the same ``faces`` and
-    ``edges`` objects. Empty connectivity is stored as arrays of shape (0, 3) / (0, 2).
-    The paper's section 1.3: for shapes without a closed-form parametrisation, "evaluate
-    the apparent positions of n points and join them together while maintaining the
-    original mesh".
+    A mesh is an immutable value: its arrays are read-only copies and its attributes
+    cannot be reassigned (use :meth:`renamed`, :meth:`with_vertices`, :meth:`translated`
+    or :meth:`scaled` for a changed copy). So meshes can share connectivity safely: the
+    apparent mesh (:func:`apparent`) and :meth:`with_vertices` reuse the same ``faces``
+    and ``edges`` objects. Two meshes are equal when all their data are. Empty
+    connectivity is stored as arrays of shape (0, 3) / (0, 2). The paper's section 1.3:
+    for shapes without a closed-form parametrisation, "evaluate the apparent positions of
+    n points and join them together while maintaining the original mesh".
 
     Examples
     --------
@@ -188,6 +259,8 @@ class Mesh:
     Mesh(name='tri', n_vertices=3, n_faces=1, n_edges=0)
     >>> tri.translated([0, 0, 1]).vertices[:, 2]
     array([1., 1., 1.])
+    >>> tri.renamed("triangle").name, tri.name
+    ('triangle', 'tri')
     >>> try:
     ...     shapes.Mesh([[0, 0, 0]], faces=[[0, 1, 2]])
     ... except ValueError as err:
@@ -196,13 +269,14 @@ class Mesh:
     """
 
     def __init__(self, vertices, faces=None, edges=None, name="", grid_shape=None, uv=None):
-        v = as_points("vertices", vertices)
-        if v.ndim != 2:
+        v = as_real_array("vertices", vertices)
+        if v.ndim != 2 or v.shape[1:] != (3,):
             raise ValueError(f"vertices: must have shape (N, 3); got shape {v.shape}")
         if v.shape[0] == 0:
             raise ValueError("vertices: empty mesh (N = 0); a mesh needs at least one vertex")
+        check_finite("vertices", v, limit=MAX_COORDINATE)
         self._set(
-            _frozen(np.array(v, dtype=float)),
+            frozen(np.array(v, dtype=float)),
             _index_array("faces", faces, 3),
             _index_array("edges", edges, 2),
             name,
@@ -210,6 +284,20 @@ class Mesh:
             uv,
             check=True,
         )
+
+    def __setattr__(self, name, value):
+        hint = "mesh.renamed(...)" if name == "name" else "mesh.with_vertices(...)"
+        raise AttributeError(
+            f"{type(self).__name__} is immutable: cannot set {name!r}; make a changed copy "
+            f"instead (e.g. {hint})"
+        )
+
+    def __delattr__(self, name):
+        raise AttributeError(f"{type(self).__name__} is immutable: cannot delete {name!r}")
+
+    def _put(self, **attrs):
+        for k, v in attrs.items():
+            object.__setattr__(self, k, v)
 
     def _set(self, vertices, faces, edges, name, grid_shape, uv, check):
         n = vertices.shape[0]
@@ -220,28 +308,24 @@ class Mesh:
                 raise ValueError(f"name: must be a str; got {type(name).__name__}")
             if grid_shape is not None:
                 try:
-                    nu, nv = (int(x) for x in grid_shape)
-                except (TypeError, ValueError):
+                    nu, nv = (check_count("grid_shape", x, 1) for x in grid_shape)
+                except TypeError:
                     raise ValueError(
                         f"grid_shape: must be a pair (n_u, n_v); got {grid_shape!r}"
                     ) from None
-                if nu < 1 or nv < 1 or nu * nv != n:
+                if nu * nv != n:
                     raise ValueError(
                         f"grid_shape: n_u * n_v must equal the number of vertices {n}; "
                         f"got {(nu, nv)}"
                     )
                 grid_shape = (nu, nv)
             if uv is not None:
-                uv = np.asarray(check_finite("uv", uv), dtype=float)
+                uv = np.array(check_finite("uv", uv), dtype=float)
                 if uv.shape != (n, 2):
                     raise ValueError(f"uv: must have shape ({n}, 2); got shape {uv.shape}")
-                uv = _frozen(uv.copy())
-        self.vertices = vertices
-        self.faces = faces
-        self.edges = edges
-        self.name = name
-        self.grid_shape = grid_shape
-        self.uv = uv
+                uv = frozen(uv)
+        self._put(vertices=vertices, faces=faces, edges=edges, name=name,
+                  grid_shape=grid_shape, uv=uv)
 
     @classmethod
     def _trusted(cls, vertices, faces, edges, name="", grid_shape=None, uv=None):
@@ -252,12 +336,12 @@ class Mesh:
 
         self = cls.__new__(cls)
         self._set(
-            _frozen(np.asarray(vertices, dtype=float)),
-            _frozen(conn(faces, 3)),
-            _frozen(conn(edges, 2)),
+            frozen(np.asarray(vertices, dtype=float)),
+            frozen(conn(faces, 3)),
+            frozen(conn(edges, 2)),
             name,
             grid_shape,
-            None if uv is None else _frozen(np.asarray(uv, dtype=float)),
+            None if uv is None else frozen(np.asarray(uv, dtype=float)),
             check=False,
         )
         return self
@@ -267,6 +351,33 @@ class Mesh:
             f"{type(self).__name__}(name={self.name!r}, n_vertices={self.n_vertices}, "
             f"n_faces={self.n_faces}, n_edges={self.n_edges})"
         )
+
+    def _value(self):
+        return (self.name, self.grid_shape, self.vertices, self.faces, self.edges, self.uv)
+
+    def __eq__(self, other):
+        if type(other) is not type(self):
+            return NotImplemented
+        a, b = Mesh._value(self), Mesh._value(other)
+        if a[:2] != b[:2]:
+            return False
+        for x, y in zip(a[2:], b[2:], strict=True):
+            if (x is None) != (y is None):
+                return False
+            if x is not None and not np.array_equal(x, y, equal_nan=x.dtype.kind == "f"):
+                return False
+        return True
+
+    def __hash__(self):
+        parts = [self.name, self.grid_shape]
+        for a in Mesh._value(self)[2:]:
+            parts.append(None if a is None else (a.shape, np.ascontiguousarray(a).tobytes()))
+        return hash(tuple(parts))
+
+    def __reduce__(self):
+        return (Mesh, (np.array(self.vertices), np.array(self.faces), np.array(self.edges),
+                       self.name, self.grid_shape,
+                       None if self.uv is None else np.array(self.uv)))
 
     @property
     def n_vertices(self):
@@ -283,14 +394,32 @@ class Mesh:
         """Number of polyline segments E."""
         return self.edges.shape[0]
 
-    def with_vertices(self, vertices):
+    def renamed(self, name):
+        """The same mesh (same arrays, shared) under another name.
+
+        Examples
+        --------
+        >>> from relcourse import shapes
+        >>> shapes.circle(n=8).renamed("ring")
+        Mesh(name='ring', n_vertices=8, n_faces=0, n_edges=8)
+        """
+        if not isinstance(name, str):
+            raise ValueError(f"name: must be a str; got {type(name).__name__}")
+        new = object.__new__(type(self))
+        new.__dict__.update(self.__dict__)
+        new.__dict__["name"] = name
+        return new
+
+    def with_vertices(self, vertices, name=None):
         """A :class:`Mesh` with new vertex positions and the same connectivity.
 
         Parameters
         ----------
         vertices : array_like, shape (N, 3)
             Same N as this mesh. NaN rows are allowed (e.g. points that are not
-            visible); infinities are not.
+            visible); infinities and magnitudes beyond 1e300 are not.
+        name : str, optional
+            Name of the new mesh; default this mesh's name.
 
         Returns
         -------
@@ -301,22 +430,27 @@ class Mesh:
         --------
         >>> from relcourse import shapes
         >>> c = shapes.circle(n=4)
-        >>> c2 = c.with_vertices(2 * c.vertices)
-        >>> c2.edges is c.edges, float(abs(c2.vertices[0, 0]))
-        (True, 2.0)
+        >>> c2 = c.with_vertices(2 * c.vertices, name="big")
+        >>> c2.edges is c.edges, float(abs(c2.vertices[0, 0])), c2.name
+        (True, 2.0, 'big')
         """
-        try:
-            v = np.array(vertices, dtype=float)
-        except (TypeError, ValueError) as exc:
-            raise ValueError("vertices: must be a numeric array of shape (N, 3)") from exc
+        v = np.array(as_real_array("vertices", vertices), dtype=float)
         if v.shape != self.vertices.shape:
             raise ValueError(
                 f"vertices: must have shape {self.vertices.shape} (same N as the mesh); "
                 f"got shape {v.shape}"
             )
-        if np.isinf(v).any():
-            raise RelativityError("vertices: must be finite or NaN; got an infinity")
-        return Mesh._trusted(v, self.faces, self.edges, self.name, self.grid_shape, self.uv)
+        finite = v[~np.isnan(v)]
+        if finite.size and not np.max(np.abs(finite)) <= MAX_COORDINATE:
+            raise RelativityError(
+                f"vertices: must be finite (or NaN) with magnitude <= {MAX_COORDINATE:g}; "
+                f"got {float(np.max(np.abs(finite))):.6g}"
+            )
+        if name is None:
+            name = self.name
+        elif not isinstance(name, str):
+            raise ValueError(f"name: must be a str; got {type(name).__name__}")
+        return Mesh._trusted(v, self.faces, self.edges, name, self.grid_shape, self.uv)
 
     def translated(self, offset):
         """The same mesh shifted by the 3-vector ``offset``.
@@ -339,7 +473,9 @@ class Mesh:
         >>> float(shapes.circle(radius=1.0).scaled(3.0).vertices[0, 0])
         3.0
         """
-        return self.with_vertices(self.vertices * _check_length("factor", factor))
+        f = check_positive("factor", factor, error=ValueError)
+        with np.errstate(over="ignore"):
+            return self.with_vertices(self.vertices * f)
 
     def as_grid(self, values=None):
         """Reshape the vertices (or per-vertex ``values``) to the parameter grid.
@@ -397,7 +533,7 @@ class ApparentMesh(Mesh):
 
     Made by :func:`apparent`, not constructed directly. ``vertices`` are the apparent
     (lab) positions, NaN where a point is not yet visible; the connectivity is that of
-    ``source`` (shared, not copied).
+    ``source`` (shared, not copied). Immutable like every mesh.
 
     Attributes
     ----------
@@ -418,7 +554,7 @@ class ApparentMesh(Mesh):
     def __init__(self, source, motion, t_obs, event):
         ev = event
         self._set(
-            _frozen(ev.x_em),
+            ev.x_em,
             source.faces,
             source.edges,
             source.name,
@@ -426,13 +562,21 @@ class ApparentMesh(Mesh):
             source.uv,
             check=False,
         )
-        self.t_obs = t_obs
-        self.source = source
-        self.motion = motion
-        self.event = ev
-        self.t_em = _frozen(ev.t_em)
-        self.visible = _frozen(ev.visible)
-        self.doppler = _frozen(1.0 / (ev.gamma_em * ev.one_minus_nv))
+        self._put(t_obs=t_obs, source=source, motion=motion, event=ev, t_em=ev.t_em,
+                  visible=ev.visible,
+                  doppler=frozen(1.0 / (ev.gamma_em * ev.one_minus_nv)))
+
+    def __eq__(self, other):
+        if type(other) is not type(self):
+            return NotImplemented
+        return (Mesh.__eq__(self, other) and self.t_obs == other.t_obs
+                and self.source == other.source and self.motion == other.motion)
+
+    def __hash__(self):
+        return hash((Mesh.__hash__(self), self.t_obs))
+
+    def __reduce__(self):
+        return (apparent, (self.source, self.motion, self.t_obs))
 
     @property
     def delay(self):
@@ -494,7 +638,8 @@ def apparent(mesh, motion, t_obs, method="auto"):
     """
     if not isinstance(mesh, Mesh):
         raise ValueError(f"mesh: must be a relcourse.shapes.Mesh; got {type(mesh).__name__}")
-    t = check_finite("t_obs", t_obs)
+    _check_motion(motion)
+    t = check_finite("t_obs", t_obs, limit=MAX_COORDINATE)
     if t.ndim != 0:
         raise ValueError(
             f"t_obs: must be a scalar (one snapshot); got shape {t.shape}. "
@@ -519,7 +664,8 @@ def line_segment(start, end, n=101):
     start, end : array_like, shape (3,)
         Distinct end points (proper offsets).
     n : int, optional
-        Number of points, >= 2 (``n - 1`` edges). ``uv[:, 0]`` holds lambda.
+        Number of points, 2 <= n <= ``relcourse.errors.MAX_POINTS`` (``n - 1`` edges).
+        ``uv[:, 0]`` holds lambda.
 
     Notes
     -----
@@ -534,11 +680,18 @@ def line_segment(start, end, n=101):
     """
     s = as_vector3("start", start)
     e = as_vector3("end", end)
-    n = _check_count("n", n, 2)
-    if not np.linalg.norm(e - s) > 0:
+    n = _check_count("n", n, 2, errors.MAX_POINTS)
+    if np.array_equal(e, s):
         raise ValueError("end: must differ from start (a segment of zero length)")
+    length = float(np.max(np.abs(e - s)))
+    far = max(float(np.max(np.abs(s))), float(np.max(np.abs(e))))
+    if length < MIN_RELATIVE_LENGTH * far:
+        raise ValueError(
+            f"end: the segment ({length:.3g} long) is too short to be resolved so far from "
+            f"the origin ({far:.3g}) in float64; it must be >= {MIN_RELATIVE_LENGTH:g} times that"
+        )
     lam = np.linspace(0.0, 1.0, n)
-    v = s + lam[:, None] * (e - s)
+    v = s + lam[:, None] * (e - s)   # |e - s| <= 2e300: no overflow
     v[-1] = e
     idx = np.arange(n - 1)
     uv = np.stack([lam, np.zeros(n)], axis=1)
@@ -548,7 +701,8 @@ def line_segment(start, end, n=101):
 
 def _plane_basis(normal):
     """Right-handed (u, w, n) with u = y-hat x n (or z-hat x n for n along y)."""
-    nh = normal / np.linalg.norm(normal)
+    nh = normal / np.max(np.abs(normal))
+    nh = nh / np.linalg.norm(nh)
     helper = np.array([0.0, 1.0, 0.0]) if abs(nh[1]) < 0.9 else np.array([0.0, 0.0, 1.0])
     u = np.cross(helper, nh)
     u /= np.linalg.norm(u)
@@ -569,8 +723,9 @@ def circle(radius=1.0, center=(0.0, 0.0, 0.0), normal=(0.0, 0.0, 1.0), n=128):
     radius : float, > 0
     center : array_like, shape (3,)
     normal : array_like, shape (3,), nonzero
-    n : int, >= 3
-        Number of points and of edges (the last edge closes the loop).
+    n : int
+        Number of points and of edges (the last edge closes the loop), 3 <= n <=
+        ``relcourse.errors.MAX_POINTS``.
 
     Notes
     -----
@@ -592,19 +747,21 @@ def circle(radius=1.0, center=(0.0, 0.0, 0.0), normal=(0.0, 0.0, 1.0), n=128):
     r = _check_length("radius", radius)
     c = as_vector3("center", center)
     nv = as_vector3("normal", normal)
-    if not np.linalg.norm(nv) > 0:
+    if not np.any(nv != 0):
         raise ValueError("normal: must be a nonzero 3-vector")
-    n = _check_count("n", n, 3)
+    n = _check_count("n", n, 3, errors.MAX_POINTS)
     u, w, _ = _plane_basis(nv)
     psi = 2.0 * np.pi * np.arange(n) / n
-    v = c + r * (np.cos(psi)[:, None] * u + np.sin(psi)[:, None] * w)
+    local = r * (np.cos(psi)[:, None] * u + np.sin(psi)[:, None] * w)
     idx = np.arange(n)
+    edges = np.stack([idx, (idx + 1) % n], 1)
+    v = _placed(local, c, "radius", r)
     uv = np.stack([psi, np.zeros(n)], axis=1)
-    return Mesh._trusted(v, np.zeros((0, 3)), np.stack([idx, (idx + 1) % n], 1), "circle",
-                         uv=uv)
+    return Mesh._trusted(v, np.zeros((0, 3)), edges, "circle", uv=uv)
 
 
-def _revolve(rho, z, n_around, center, swap_xy=False, name="", uv_first=None):
+def _revolve(rho, z, n_around, center, swap_xy=False, name="", uv_first=None, what="radius",
+             size=None):
     """Surface of revolution about z of the profile (rho_k, z_k); seam column repeated.
 
     Grid (len(rho), n_around + 1); vertex (k, j) = (rho_k cos u_j, rho_k sin u_j, z_k),
@@ -618,14 +775,20 @@ def _revolve(rho, z, n_around, center, swap_xy=False, name="", uv_first=None):
     x = np.outer(rho, cu)
     y = np.outer(rho, su)
     zz = np.broadcast_to(np.asarray(z)[:, None], x.shape)
-    v = np.stack([x, y, zz], axis=-1).reshape(-1, 3) + center
+    local = np.stack([x, y, zz], axis=-1).reshape(-1, 3)
     shape = (len(rho), n_around + 1)
     first = np.arange(len(rho), dtype=float) if uv_first is None else uv_first
     uv = np.stack(np.meshgrid(first, u, indexing="ij"), axis=-1).reshape(-1, 2)
-    scale = max(float(np.max(np.abs(rho))), float(np.ptp(z)), 1e-300)
-    faces = _drop_degenerate(v - center, _grid_faces(*shape), scale)
-    faces = _orient_outward(v - center, faces)
+    faces = _drop_degenerate(local, _grid_faces(*shape))
+    faces = _orient_outward(local, faces)
+    if size is None:
+        size = float(np.max(np.abs(local)))
+    v = _placed(local, center, what, size)
     return Mesh._trusted(v, faces, np.zeros((0, 2)), name, grid_shape=shape, uv=uv)
+
+
+def _grid_sizes(what, n_rows, n_cols):
+    _check_sizes(what, n_rows * n_cols, 2 * (n_rows - 1) * (n_cols - 1))
 
 
 def sphere(radius=1.0, center=(0.0, 0.0, 0.0), n_theta=32, n_phi=64,
@@ -640,12 +803,15 @@ def sphere(radius=1.0, center=(0.0, 0.0, 0.0), n_theta=32, n_phi=64,
 
     Parameters
     ----------
-    radius : float, > 0
+    radius : float
+        In [1e-300, 1e300], and >= 1e-9 |center| (float64 must resolve the vertices).
     center : array_like, shape (3,)
     n_theta : int, >= 2
         Segments from pole to pole (``n_theta + 1`` rows, poles included).
     n_phi : int, >= 3
-        Segments around (``n_phi + 1`` columns; phi = 0 and 2 pi coincide).
+        Segments around (``n_phi + 1`` columns; phi = 0 and 2 pi coincide). The mesh may
+        hold at most ``relcourse.errors.MAX_POINTS`` (1e7) vertices and as many triangles
+        (ValueError otherwise).
     parametrisation : {"standard", "paper"}
 
     Returns
@@ -668,8 +834,9 @@ def sphere(radius=1.0, center=(0.0, 0.0, 0.0), n_theta=32, n_phi=64,
     """
     r = _check_length("radius", radius)
     c = as_vector3("center", center)
-    n_theta = _check_count("n_theta", n_theta, 2)
-    n_phi = _check_count("n_phi", n_phi, 3)
+    n_theta = _check_count("n_theta", n_theta, 2, errors.MAX_POINTS)
+    n_phi = _check_count("n_phi", n_phi, 3, errors.MAX_POINTS)
+    _grid_sizes("n_theta, n_phi", n_theta + 1, n_phi + 1)
     if parametrisation not in ("standard", "paper"):
         raise ValueError(
             f"parametrisation: must be 'standard' or 'paper'; got {parametrisation!r}"
@@ -680,7 +847,7 @@ def sphere(radius=1.0, center=(0.0, 0.0, 0.0), n_theta=32, n_phi=64,
     z = r * np.cos(theta)
     z[0], z[-1] = r, -r
     return _revolve(rho, z, n_phi, c, swap_xy=(parametrisation == "paper"), name="sphere",
-                    uv_first=theta)
+                    uv_first=theta, size=r)
 
 
 def torus(major=2.0, minor=0.5, center=(0.0, 0.0, 0.0), n_u=64, n_v=32):
@@ -699,7 +866,8 @@ def torus(major=2.0, minor=0.5, center=(0.0, 0.0, 0.0), n_u=64, n_v=32):
     n_u : int, >= 3
         Segments around the axis (``n_u + 1`` rows).
     n_v : int, >= 3
-        Segments around the tube (``n_v + 1`` columns).
+        Segments around the tube (``n_v + 1`` columns). At most
+        ``relcourse.errors.MAX_POINTS`` vertices and triangles in all.
 
     Returns
     -------
@@ -724,8 +892,9 @@ def torus(major=2.0, minor=0.5, center=(0.0, 0.0, 0.0), n_u=64, n_v=32):
     if not R > r:
         raise ValueError(f"major: must be > minor = {r} (a ring torus); got {R}")
     c = as_vector3("center", center)
-    n_u = _check_count("n_u", n_u, 3)
-    n_v = _check_count("n_v", n_v, 3)
+    n_u = _check_count("n_u", n_u, 3, errors.MAX_POINTS)
+    n_v = _check_count("n_v", n_v, 3, errors.MAX_POINTS)
+    _grid_sizes("n_u, n_v", n_u + 1, n_v + 1)
     u = 2.0 * np.pi * np.arange(n_u + 1) / n_u
     v = 2.0 * np.pi * np.arange(n_v + 1) / n_v
     cu, su, cv, sv = np.cos(u), np.sin(u), np.cos(v), np.sin(v)
@@ -736,8 +905,8 @@ def torus(major=2.0, minor=0.5, center=(0.0, 0.0, 0.0), n_u=64, n_v=32):
         axis=-1,
     ).reshape(-1, 3)
     uv = np.stack(np.meshgrid(u, v, indexing="ij"), axis=-1).reshape(-1, 2)
-    faces = _orient_outward(pts, _grid_faces(n_u + 1, n_v + 1))
-    return Mesh._trusted(pts + c, faces, np.zeros((0, 2)), "torus",
+    faces = _orient_outward(pts, _drop_degenerate(pts, _grid_faces(n_u + 1, n_v + 1)))
+    return Mesh._trusted(_placed(pts, c, "minor", r), faces, np.zeros((0, 2)), "torus",
                          grid_shape=(n_u + 1, n_v + 1), uv=uv)
 
 
@@ -760,7 +929,8 @@ def cone(radius=1.0, height=2.0, center=(0.0, 0.0, 0.0), n_u=64, n_v=16):
     n_u : int, >= 3
         Segments around the axis.
     n_v : int, >= 1
-        Segments from the rim to the apex (the base gets a proportional number).
+        Segments from the rim to the apex (the base gets a proportional number). At
+        most ``relcourse.errors.MAX_POINTS`` vertices and triangles in all.
 
     Returns
     -------
@@ -782,17 +952,19 @@ def cone(radius=1.0, height=2.0, center=(0.0, 0.0, 0.0), n_u=64, n_v=16):
     R = _check_length("radius", radius)
     h = _check_length("height", height)
     c = as_vector3("center", center)
-    n_u = _check_count("n_u", n_u, 3)
-    n_v = _check_count("n_v", n_v, 1)
+    n_u = _check_count("n_u", n_u, 3, errors.MAX_POINTS)
+    n_v = _check_count("n_v", n_v, 1, errors.MAX_POINTS)
     slant = float(np.hypot(R, h))
-    n_cap = max(1, round(n_v * R / slant))
+    n_cap = max(1, round(n_v * (R / slant)))
+    _grid_sizes("n_u, n_v", n_cap + 1 + n_v, n_u + 1)
     rho_cap = R * np.arange(n_cap + 1) / n_cap
     f = np.arange(1, n_v + 1) / n_v
     rho = np.concatenate([rho_cap, R * (1.0 - f)])
     z = np.concatenate([np.full(n_cap + 1, -h / 2), -h / 2 + h * f])
     rho[-1], z[-1] = 0.0, h / 2
     s = np.concatenate([rho_cap, R + slant * f])
-    return _revolve(rho, z, n_u, c, name="cone", uv_first=s)
+    return _revolve(rho, z, n_u, c, name="cone", uv_first=s, what="radius, height",
+                    size=min(R, h))
 
 
 def graph_surface(f, x_range=(-1.0, 1.0), y_range=(-1.0, 1.0), nx=41, ny=41):
@@ -808,7 +980,7 @@ def graph_surface(f, x_range=(-1.0, 1.0), y_range=(-1.0, 1.0), nx=41, ny=41):
     x_range, y_range : (float, float)
         ``(lo, hi)`` with lo < hi.
     nx, ny : int, >= 2
-        Number of samples along x and y.
+        Number of samples along x and y; nx * ny <= ``relcourse.errors.MAX_POINTS``.
 
     Returns
     -------
@@ -833,18 +1005,36 @@ def graph_surface(f, x_range=(-1.0, 1.0), y_range=(-1.0, 1.0), nx=41, ny=41):
         raise ValueError(f"f: must be a callable f(x, y) -> z; got {type(f).__name__}")
     ranges = []
     for name, rng in (("x_range", x_range), ("y_range", y_range)):
-        arr = check_finite(name, rng)
+        arr = check_finite(name, rng, limit=MAX_LENGTH)
         if arr.shape != (2,) or not arr[0] < arr[1]:
             raise ValueError(f"{name}: must be (lo, hi) with lo < hi; got {rng!r}")
         ranges.append(arr)
-    nx = _check_count("nx", nx, 2)
-    ny = _check_count("ny", ny, 2)
+    nx = _check_count("nx", nx, 2, errors.MAX_POINTS)
+    ny = _check_count("ny", ny, 2, errors.MAX_POINTS)
+    _grid_sizes("nx, ny", nx, ny)
     x, y = np.meshgrid(np.linspace(*ranges[0], nx), np.linspace(*ranges[1], ny),
                        indexing="ij")
     with np.errstate(all="ignore"):
-        z = np.broadcast_to(np.asarray(f(x, y), dtype=float), x.shape)
-    if not np.all(np.isfinite(z)):
-        raise ValueError("f: returned NaN or infinite values on the grid")
+        out = f(x.copy(), y.copy())
+    if out is None:
+        raise ValueError("f: returned None; it must return z values (did it forget to "
+                         "`return`?)")
+    try:
+        zr = as_real_array("f", out)
+    except ValueError as exc:
+        raise ValueError(f"f: returned {str(exc).split(': ', 1)[1]}") from None
+    try:
+        z = np.broadcast_to(zr, x.shape)
+    except ValueError:
+        raise ValueError(
+            f"f: returned shape {zr.shape} for x, y of shape {x.shape}; it must return "
+            f"one z per grid point"
+        ) from None
+    if not (np.all(np.isfinite(z)) and np.max(np.abs(z)) <= MAX_COORDINATE):
+        raise ValueError(
+            f"f: returned NaN, infinite or out-of-range (|z| > {MAX_COORDINATE:g}) values on "
+            f"the grid"
+        )
     v = np.stack([x, y, z], axis=-1).reshape(-1, 3)
     uv = np.stack([x, y], axis=-1).reshape(-1, 2)
     return Mesh._trusted(v, _grid_faces(nx, ny), np.zeros((0, 2)), "graph surface",
@@ -864,7 +1054,8 @@ def cube(side=1.0, center=(0.0, 0.0, 0.0), subdivisions=8):
     side : float, > 0
         Edge length l (proper).
     center : array_like, shape (3,)
-    subdivisions : int, >= 0
+    subdivisions : int
+        0 <= subdivisions <= 900 (the cap: 12 m^2 <= 1e7 triangles; ValueError beyond).
 
     Returns
     -------
@@ -888,56 +1079,58 @@ def cube(side=1.0, center=(0.0, 0.0, 0.0), subdivisions=8):
     """
     l = _check_length("side", side)
     c = as_vector3("center", center)
-    m = _check_count("subdivisions", subdivisions, 0) + 1
+    m = _check_count("subdivisions", subdivisions, 0, _MAX_CUBE_SUBDIVISIONS) + 1
+    _check_sizes("subdivisions", 6 * m * m + 2, 12 * m * m, 12 * m)
     g = np.arange(m + 1)
-    I, J, K = np.meshgrid(g, g, g, indexing="ij")
-    lattice = np.stack([I, J, K], axis=-1).reshape(-1, 3)
-    on_surface = np.any((lattice == 0) | (lattice == m), axis=1)
-    pts = lattice[on_surface]
-    index = np.full((m + 1,) * 3, -1, dtype=np.intp)
-    index[tuple(pts.T)] = np.arange(len(pts))
-    faces = []
+    ii, jj = (a.ravel() for a in np.meshgrid(g, g, indexing="ij"))
+    # the six face grids in integer lattice coordinates, merged exactly by their key
+    grids = []
     for axis in range(3):
         a1, a2 = [ax for ax in range(3) if ax != axis]
         for level in (0, m):
-            ii, jj = np.meshgrid(np.arange(m), np.arange(m), indexing="ij")
-            ii, jj = ii.ravel(), jj.ravel()
+            pts = np.empty((ii.size, 3), dtype=np.int64)
+            pts[:, axis] = level
+            pts[:, a1] = ii
+            pts[:, a2] = jj
+            grids.append(pts)
+    lattice = np.concatenate(grids)
+    base = m + 1
 
-            def at(di, dj, ii=ii, jj=jj, a1=a1, a2=a2, axis=axis, level=level):
-                coords = [None] * 3
-                coords[axis] = np.full_like(ii, level)
-                coords[a1] = ii + di
-                coords[a2] = jj + dj
-                return index[coords[0], coords[1], coords[2]]
+    def key(p):
+        return (p[:, 0] * base + p[:, 1]) * base + p[:, 2]
 
-            p00, p10, p11, p01 = at(0, 0), at(1, 0), at(1, 1), at(0, 1)
-            tri = np.concatenate([np.stack([p00, p10, p11], 1), np.stack([p00, p11, p01], 1)])
-            faces.append(tri)
+    ukeys, first, inverse = np.unique(key(lattice), return_index=True, return_inverse=True)
+    pts = lattice[first]
+    inverse = inverse.ravel()
+    n_grid = ii.size
+    cell = np.arange(m)
+    ci, cj = (a.ravel() for a in np.meshgrid(cell, cell, indexing="ij"))
+    p00 = ci * base + cj
+    quad = [p00, p00 + base, p00 + base + 1, p00 + 1]  # (i, j) (i+1, j) (i+1, j+1) (i, j+1)
+    unit = pts / m - 0.5
+    faces = []
+    for k in range(6):
+        q = [inverse[k * n_grid + idx] for idx in quad]
+        block = np.concatenate([np.stack([q[0], q[1], q[2]], 1),
+                                np.stack([q[0], q[2], q[3]], 1)])
+        # the cells of one face share its orientation: test one, flip the block if inward
+        if _orient_per_face(unit, block[:1])[0, 0] != block[0, 0]:
+            block = block[:, ::-1]
+        faces.append(block)
     faces = np.concatenate(faces)
     edges = []
     for axis in range(3):
         others = [ax for ax in range(3) if ax != axis]
         for e1 in (0, m):
             for e2 in (0, m):
-                coords = [None] * 3
-                coords[axis] = g
-                coords[others[0]] = np.full_like(g, e1)
-                coords[others[1]] = np.full_like(g, e2)
-                idx = index[coords[0], coords[1], coords[2]]
+                line = np.empty((m + 1, 3), dtype=np.int64)
+                line[:, axis] = g
+                line[:, others[0]] = e1
+                line[:, others[1]] = e2
+                idx = np.searchsorted(ukeys, key(line))
                 edges.append(np.stack([idx[:-1], idx[1:]], 1))
-    v = (pts / m - 0.5) * l
-    faces = _orient_per_face(v, faces)
-    return Mesh._trusted(v + c, faces, np.concatenate(edges), "cube")
-
-
-def _orient_per_face(v, faces):
-    """Orient each triangle of a convex body (centred at the origin) outward."""
-    p = v[faces]
-    normal = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
-    inward = np.einsum("ij,ij->i", normal, p.sum(axis=1)) < 0
-    faces = faces.copy()
-    faces[inward] = faces[inward][:, ::-1]
-    return faces
+    v = _placed(unit * l, c, "side", l)
+    return Mesh._trusted(v, faces, np.concatenate(edges), "cube")
 
 
 def icosahedron(radius=1.0, center=(0.0, 0.0, 0.0), subdivisions=0, *, edge_length=None):
@@ -953,10 +1146,11 @@ def icosahedron(radius=1.0, center=(0.0, 0.0, 0.0), subdivisions=0, *, edge_leng
     radius : float, > 0
         Circumradius R (ignored when ``edge_length`` is given).
     center : array_like, shape (3,)
-    subdivisions : int, >= 0
-        Every edge is cut into ``subdivisions + 1`` segments and every face into the
-        matching flat triangular grid (the body stays an icosahedron, so straight edges
-        can bend in the apparent shape).
+    subdivisions : int
+        0 <= subdivisions <= 700 (the cap: 20 m^2 <= 1e7 triangles, m = subdivisions
+        + 1). Every edge is cut into ``subdivisions + 1`` segments and every face into
+        the matching flat triangular grid (the body stays an icosahedron, so straight
+        edges can bend in the apparent shape).
     edge_length : float, optional
         Edge length l instead of R (the paper's fig. 19 uses l' = 1).
 
@@ -983,49 +1177,92 @@ def icosahedron(radius=1.0, center=(0.0, 0.0, 0.0), subdivisions=0, *, edge_leng
     k = 4.0 / np.sqrt(10.0 + 2.0 * np.sqrt(5.0))  # edge / circumradius
     if edge_length is not None:
         R = _check_length("edge_length", edge_length) / k
+        what = "edge_length"
     else:
         R = _check_length("radius", radius)
+        what = "radius"
     c = as_vector3("center", center)
-    m = _check_count("subdivisions", subdivisions, 0) + 1
+    m = _check_count("subdivisions", subdivisions, 0, _MAX_ICOSAHEDRON_SUBDIVISIONS) + 1
+    _check_sizes("subdivisions", 10 * m * m + 2, 20 * m * m, 30 * m)
+    # Built on the unit circumradius (no under- or overflow at any R), scaled at the end.
     corners = []
     for s1 in (-1.0, 1.0):
         for s2 in (-1.0, 1.0):
             corners += [(0.0, s1, s2 * _GOLDEN), (s1, s2 * _GOLDEN, 0.0),
                         (s2 * _GOLDEN, 0.0, s1)]
-    corners = np.array(corners) * (R / np.sqrt(1.0 + _GOLDEN**2))
+    corners = np.array(corners) / np.sqrt(1.0 + _GOLDEN**2)
     d = np.linalg.norm(corners[:, None] - corners[None], axis=-1)
-    l = k * R
-    adj = np.abs(d - l) < 1e-9 * R
+    adj = np.abs(d - k) < 1e-9
     tri = [(a, b, cc) for a in range(12) for b in range(a + 1, 12) for cc in range(b + 1, 12)
            if adj[a, b] and adj[b, cc] and adj[a, cc]]
     tri = _orient_per_face(corners, np.array(tri))
     pair = np.array([(a, b) for a in range(12) for b in range(a + 1, 12) if adj[a, b]])
-    # Flat subdivision: barycentric lattice on every face, edge points, then merge.
-    ii, jj = [a.ravel() for a in np.meshgrid(np.arange(m + 1), np.arange(m + 1),
-                                             indexing="ij")]
-    keep = ii + jj <= m
-    ii, jj = ii[keep], jj[keep]
-    lat = {(i, j): n for n, (i, j) in enumerate(zip(ii.tolist(), jj.tolist(), strict=True))}
-    pa, pb, pc = (corners[tri[:, q]] for q in range(3))
-    face_pts = (pa[:, None] + (ii / m)[None, :, None] * (pb - pa)[:, None]
-                + (jj / m)[None, :, None] * (pc - pa)[:, None]).reshape(-1, 3)
-    t = np.arange(m + 1) / m
+    # Flat subdivision, indexed exactly (no merging by position): the 12 corners, then
+    # the m - 1 inner points of every edge (a < b, from a), then the inner lattice points
+    # A + (i/m)(B - A) + (j/m)(C - A), i, j >= 1, i + j < m, of every face (A, B, C).
+    t = np.arange(1, m) / m
     e0, e1 = corners[pair[:, 0]], corners[pair[:, 1]]
     edge_pts = (e0[:, None] + t[None, :, None] * (e1 - e0)[:, None]).reshape(-1, 3)
-    v, inverse = _dedupe(np.concatenate([face_pts, edge_pts]), R)
-    nl = len(ii)
-    local = []
-    for i in range(m):
-        for j in range(m - i):
-            local.append((lat[(i, j)], lat[(i + 1, j)], lat[(i, j + 1)]))
-            if i + j + 2 <= m:
-                local.append((lat[(i + 1, j)], lat[(i + 1, j + 1)], lat[(i, j + 1)]))
-    local = np.array(local)
-    faces = (inverse[: len(face_pts)].reshape(len(tri), nl)[:, local]).reshape(-1, 3)
-    eidx = inverse[len(face_pts):].reshape(len(pair), m + 1)
-    edges = np.stack([eidx[:, :-1], eidx[:, 1:]], axis=-1).reshape(-1, 2)
-    faces = _orient_per_face(v, faces)
-    return Mesh._trusted(v + c, faces, edges, "icosahedron")
+    edge_id = np.full((12, 12), -1, dtype=np.intp)
+    edge_id[pair[:, 0], pair[:, 1]] = np.arange(len(pair))
+    edge_id[pair[:, 1], pair[:, 0]] = np.arange(len(pair))
+    ii, jj = (a.ravel() for a in np.meshgrid(np.arange(m + 1), np.arange(m + 1),
+                                             indexing="ij"))
+    keep = ii + jj <= m
+    ii, jj = ii[keep], jj[keep]
+    inner = (ii >= 1) & (jj >= 1) & (ii + jj < m)
+    n_inner = int(inner.sum())
+    pa, pb, pc = (corners[tri[:, q]] for q in range(3))
+    fi, fj = ii[inner] / m, jj[inner] / m
+    face_pts = (pa[:, None] + fi[None, :, None] * (pb - pa)[:, None]
+                + fj[None, :, None] * (pc - pa)[:, None]).reshape(-1, 3)
+    n_edge0 = 12
+    n_face0 = n_edge0 + len(pair) * (m - 1)
+    lat = np.full((m + 1, m + 1), -1, dtype=np.intp)   # (i, j) -> position in the lattice
+    lat[ii, jj] = np.arange(ii.size)
+
+    def on_edge(x, y, step):
+        """Global index of the point ``step``/m along the edge from corner x to y."""
+        e = edge_id[x, y]
+        kk = np.where(x < y, step, m - step)
+        return n_edge0 + e * (m - 1) + (kk - 1)
+
+    gid = np.empty((len(tri), ii.size), dtype=np.intp)   # lattice -> global, per face
+    A, B, C = (tri[:, q][:, None] for q in range(3))
+    I, J = ii[None, :], jj[None, :]
+    gid[:] = -1
+    for mask, val in (
+        ((I == 0) & (J == 0), np.broadcast_to(A, gid.shape)),
+        ((I == m) & (J == 0), np.broadcast_to(B, gid.shape)),
+        ((I == 0) & (J == m), np.broadcast_to(C, gid.shape)),
+    ):
+        mask = np.broadcast_to(mask, gid.shape)
+        gid[mask] = val[mask]
+    if m > 1:
+        for mask, x, y, step in (
+            ((J == 0) & (I > 0) & (I < m), A, B, I),          # edge AB, from A
+            ((I == 0) & (J > 0) & (J < m), A, C, J),          # edge AC, from A
+            ((I + J == m) & (I > 0) & (J > 0), B, C, J),      # edge BC, from B
+        ):
+            mask = np.broadcast_to(mask, gid.shape)
+            vals = on_edge(*np.broadcast_arrays(x, y, step))
+            gid[mask] = vals[mask]
+        gid[:, inner] = n_face0 + np.arange(len(tri))[:, None] * n_inner + np.arange(n_inner)
+    v = np.concatenate([corners, edge_pts, face_pts])
+    up = ii + jj < m                     # triangles (i,j) (i+1,j) (i,j+1)
+    down = ii + jj + 2 <= m              # triangles (i+1,j) (i+1,j+1) (i,j+1)
+    local = np.concatenate([
+        np.stack([lat[ii[up], jj[up]], lat[ii[up] + 1, jj[up]], lat[ii[up], jj[up] + 1]], 1),
+        np.stack([lat[ii[down] + 1, jj[down]], lat[ii[down] + 1, jj[down] + 1],
+                  lat[ii[down], jj[down] + 1]], 1),
+    ])
+    faces = gid[:, local].reshape(-1, 3)
+    chain = np.concatenate([pair[:, :1],
+                            n_edge0 + np.arange(len(pair))[:, None] * (m - 1) + np.arange(m - 1),
+                            pair[:, 1:]], axis=1)
+    edges = np.stack([chain[:, :-1], chain[:, 1:]], axis=-1).reshape(-1, 2)
+    # every small triangle has the orientation of its (outward) face (A, B, C)
+    return Mesh._trusted(_placed(v * R, c, what, R), faces, edges, "icosahedron")
 
 
 def concatenate(meshes, name=""):
@@ -1048,12 +1285,16 @@ def concatenate(meshes, name=""):
     >>> both.n_vertices, both.n_faces, both.n_edges
     (20, 32, 42)
     """
+    if isinstance(meshes, Mesh):
+        raise ValueError("meshes: must be a sequence of Mesh objects, not one Mesh")
     meshes = list(meshes)
     if not meshes:
         raise ValueError("meshes: need at least one Mesh")
     for k, m in enumerate(meshes):
         if not isinstance(m, Mesh):
             raise ValueError(f"meshes[{k}]: must be a Mesh; got {type(m).__name__}")
+    _check_sizes("meshes", sum(m.n_vertices for m in meshes), sum(m.n_faces for m in meshes),
+                 sum(m.n_edges for m in meshes))
     offsets = np.cumsum([0] + [m.n_vertices for m in meshes[:-1]])
     v = np.concatenate([m.vertices for m in meshes])
     f = np.concatenate([m.faces + o for m, o in zip(meshes, offsets, strict=True)])

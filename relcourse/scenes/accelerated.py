@@ -59,24 +59,21 @@ def _rod(l_min, l_max, n=121, name="rod"):
     from ..shapes import line_segment
 
     mesh = line_segment((l_min, 0.0, 0.0), (l_max, 0.0, 0.0), n=n)
-    mesh.name = name
-    return mesh
+    return mesh.renamed(name)
 
 
 def _vertical_line(length, n=201, name="vertical line"):
     from ..shapes import line_segment
 
     mesh = line_segment((0.0, -length / 2, 0.0), (0.0, length / 2, 0.0), n=n)
-    mesh.name = name
-    return mesh
+    return mesh.renamed(name)
 
 
 def _circle(radius, n=72, name="circle"):
     from ..shapes import circle
 
     mesh = circle(radius=radius, center=(0.0, 0.0, 0.0), normal=(0.0, 0.0, 1.0), n=n)
-    mesh.name = name
-    return mesh
+    return mesh.renamed(name)
 
 
 def _sphere(radius, n_theta=32, n_phi=64, name="sphere"):
@@ -84,8 +81,7 @@ def _sphere(radius, n_theta=32, n_phi=64, name="sphere"):
 
     mesh = sphere(radius=radius, center=(0.0, 0.0, 0.0), n_theta=n_theta, n_phi=n_phi,
                   parametrisation="paper")
-    mesh.name = name
-    return mesh
+    return mesh.renamed(name)
 
 
 def _cone_transverse():
@@ -94,9 +90,8 @@ def _cone_transverse():
     from ..shapes import cone
 
     mesh = cone(radius=1.0, height=2.0, center=(0.0, 0.0, 0.0))
-    out = mesh.with_vertices(mesh.vertices - np.array([0.0, 1.0, 0.0]))
-    out.name = "cone (reference point at (0, 1, 0))"
-    return out
+    return mesh.with_vertices(mesh.vertices - np.array([0.0, 1.0, 0.0]),
+                              name="cone (reference point at (0, 1, 0))")
 
 
 def _cone_along_x():
@@ -106,9 +101,7 @@ def _cone_along_x():
     mesh = cone(radius=0.5, height=1.0, center=(0.0, 0.0, 0.5))
     v = mesh.vertices
     rotated = np.stack([v[:, 2], v[:, 1], -v[:, 0]], axis=1)   # z -> x, a proper rotation
-    out = mesh.with_vertices(rotated)
-    out.name = "cone along x (reference point: base centre)"
-    return out
+    return mesh.with_vertices(rotated, name="cone along x (reference point: base centre)")
 
 
 def _add(**kwargs):

@@ -46,8 +46,7 @@ _DOPPLER_NOTE = (
 
 def _named(factory, name, *args, **kwargs):
     mesh = factory(*args, **kwargs)
-    mesh.name = name
-    return mesh
+    return mesh.renamed(name)
 
 
 def _point(xp=(0.0, 0.0, 0.0), name="point"):
