@@ -50,7 +50,7 @@ import importlib.resources
 import numpy as np
 
 from .appearance import doppler_factor
-from .errors import RelativityError, _as_float_array, as_vector3
+from .errors import RelativityError, _Immutable, as_real_array, as_vector3, frozen
 from .kinematics import _checked_omb2
 
 #: Visible range (nm) of the shipped CIE table; wavelengths outside it are shown black.
@@ -73,7 +73,7 @@ _KINDS = ("specific", "bolometric")
 # ----------------------------------------------------------------------------- input checks
 def _sky_points(name, points):
     """Points (..., 3) as float64. NaN rows (not-yet-visible points) pass; inf raises."""
-    arr = _as_float_array(name, points)
+    arr = as_real_array(name, points)
     if arr.ndim == 0 or arr.shape[-1] != 3:
         raise ValueError(f"{name}: must have shape (..., 3); got shape {arr.shape}")
     if np.isinf(arr).any():
@@ -110,7 +110,7 @@ def _unit(name, points):
 
 def _positive(name, value, allow_nan=True):
     """Values > 0 as a float array; NaN allowed (not-yet-visible), inf and <= 0 raise."""
-    arr = _as_float_array(name, value)
+    arr = as_real_array(name, value)
     bad = np.isinf(arr) | (arr <= 0)
     if not allow_nan:
         bad |= np.isnan(arr)
@@ -124,7 +124,7 @@ def _positive(name, value, allow_nan=True):
 
 def _speed(name, value):
     """Speeds in [0, 1) as a float array."""
-    arr = _as_float_array(name, value)
+    arr = as_real_array(name, value)
     bad = ~((arr >= 0) & (arr < 1))
     if bad.any():
         raise RelativityError(
@@ -240,13 +240,16 @@ def _basis(direction, up):
     """Camera basis (right, up, forward), right = forward x up, from a direction and up."""
     f = as_vector3("direction", direction)
     u = as_vector3("up", up)
-    nf = np.linalg.norm(f)
-    if nf == 0:
+    if not np.any(f != 0):
         raise ValueError("direction: the view direction must be a nonzero 3-vector")
-    f = f / nf
-    r = np.cross(f, u)
+    if not np.any(u != 0):
+        raise ValueError("up: must be a nonzero 3-vector")
+    f = f / np.max(np.abs(f))   # scale first: no under- or overflow in the norms
+    f = f / np.linalg.norm(f)
+    us = u / np.max(np.abs(u))
+    r = np.cross(f, us)
     nr = np.linalg.norm(r)
-    if not nr > 1e-12 * np.linalg.norm(u):
+    if not nr > 1e-12 * np.linalg.norm(us):
         raise ValueError(
             f"up: must not be zero or parallel to the view direction; got up={u.tolist()} "
             f"for direction={f.tolist()}"
@@ -255,7 +258,7 @@ def _basis(direction, up):
     return r, np.cross(r, f), f
 
 
-class PinholeCamera:
+class PinholeCamera(_Immutable):
     r"""A pinhole camera at the origin with a flat image plane.
 
     A point at camera coordinates (right, up, forward) = (X, Y, Z) lands on the image
@@ -281,7 +284,8 @@ class PinholeCamera:
     right, up, forward : numpy.ndarray, shape (3,)
         The camera's orthonormal basis, right = forward x up: a viewer looking along
         ``forward`` with ``up`` up has ``right`` on the right (so (right, up, -forward) is
-        right-handed, as in OpenGL).
+        right-handed, as in OpenGL). Read-only: a camera is an immutable value (use
+        :meth:`replace` for a changed copy); equal settings give equal cameras.
     fov_deg : float
     focal_length : float
         ``1 / tan(fov/2)``, in units of the image half-width.
@@ -304,12 +308,19 @@ class PinholeCamera:
     """
 
     def __init__(self, direction, up=(0.0, 0.0, 1.0), fov_deg=60.0):
-        fov = np.asarray(fov_deg, dtype=float)
+        fov = as_real_array("fov_deg", fov_deg)
         if fov.ndim != 0 or not (0 < fov < 180):
             raise ValueError(f"fov_deg: must be a scalar in (0, 180) degrees; got {fov_deg!r}")
-        self.right, self.up, self.forward = _basis(direction, up)
-        self.fov_deg = float(fov)
-        self.focal_length = 1.0 / np.tan(np.radians(self.fov_deg) / 2)
+        right, up_, forward = _basis(direction, up)
+        fov = float(fov)
+        self._init(right=frozen(right), up=frozen(up_), forward=frozen(forward), fov_deg=fov,
+                   focal_length=float(1.0 / np.tan(np.radians(fov) / 2)))
+
+    def _key(self):
+        return (tuple(self.forward.tolist()), tuple(self.up.tolist()), self.fov_deg)
+
+    def _args(self):
+        return {"direction": self.forward, "up": self.up, "fov_deg": self.fov_deg}
 
     def __repr__(self):
         return (
@@ -471,7 +482,7 @@ def _cmf_table():
 
 
 def _wavelengths(nm):
-    lam = _as_float_array("nm", nm)
+    lam = as_real_array("nm", nm)
     bad = np.isinf(lam) | (lam <= 0)
     if bad.any():
         raise RelativityError(
@@ -570,7 +581,7 @@ def srgb_encode(linear):
     >>> optics.srgb_encode([0.0, 0.001, 0.5, 1.0])
     array([0. , 0.01292 , 0.735356..., 1. ])
     """
-    c = _as_float_array("linear", linear)
+    c = as_real_array("linear", linear)
     with np.errstate(invalid="ignore"):
         return np.where(
             c <= 0.0031308, 12.92 * c, 1.055 * np.power(np.maximum(c, 0.0031308), 1 / 2.4) - 0.055
@@ -758,11 +769,11 @@ def aberration_cos(cos_theta_s, beta):
     >>> float(rc.aberration_cos(0.6, 0.6))
     0.0
     """
-    c = _as_float_array("cos_theta_s", cos_theta_s)
+    c = as_real_array("cos_theta_s", cos_theta_s)
     if np.isnan(c).any() or np.any(np.abs(c) > 1 + 8 * np.finfo(float).eps):
         raise ValueError("cos_theta_s: must be a cosine in [-1, 1]")
     c = np.clip(c, -1.0, 1.0)  # a dot product of unit vectors may round past +-1
-    b = _as_float_array("beta", beta)
+    b = as_real_array("beta", beta)
     if not np.all(np.abs(b) < 1):
         raise RelativityError(f"beta: must satisfy |beta| < 1 (c = 1); got {beta!r}")
     bb, cc = np.abs(b), np.where(b < 0, -c, c)
@@ -823,7 +834,7 @@ def searchlight(D, kind="specific", spectral_index=None):
         return d ** (3.0 if kind == "specific" else 4.0)
     if kind != "specific":
         raise ValueError("spectral_index: only applies to kind='specific'")
-    alpha = np.asarray(spectral_index, dtype=float)
+    alpha = as_real_array("spectral_index", spectral_index)
     if alpha.ndim != 0 or not np.isfinite(alpha):
         raise ValueError(f"spectral_index: must be a finite scalar; got {spectral_index!r}")
     return d ** (3.0 + float(alpha))
@@ -866,7 +877,7 @@ def apparent_transverse_speed(beta, theta):
     1.333...
     """
     b = _speed("beta", beta)
-    th = _as_float_array("theta", theta)
+    th = as_real_array("theta", theta)
     if not np.isfinite(th).all():
         raise ValueError("theta: must be finite (radians)")
     return b * np.sin(th) / ((1.0 - b) + 2.0 * b * np.sin(th / 2) ** 2)

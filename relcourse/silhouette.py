@@ -40,8 +40,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import errors
 from .appearance import apparent_position
-from .errors import _as_float_array, as_vector3, check_positive
+from .errors import (
+    MAX_COORDINATE,
+    as_real_array,
+    as_real_scalar,
+    as_vector3,
+    check_count,
+    check_positive,
+    frozen,
+)
 from .motion import Inertial, Motion
 from .optics import aberrate
 
@@ -55,15 +64,16 @@ _STENCIL = np.array(
 
 # ----------------------------------------------------------------------------- circle fit
 def _unit_rows(name, directions):
-    d = _as_float_array(name, directions)
+    d = as_real_array(name, directions)
     if d.ndim != 2 or d.shape[1] != 3:
         raise ValueError(f"{name}: must have shape (N, 3); got shape {d.shape}")
     if not np.isfinite(d).all():
         raise ValueError(f"{name}: must be finite (drop NaN rows of invisible points first)")
-    r = np.linalg.norm(d, axis=1)
-    if np.any(r == 0):
+    big = np.max(np.abs(d), axis=1)
+    if np.any(big == 0):
         raise ValueError(f"{name}: zero vectors have no direction")
-    return d / r[:, None]
+    d = d / big[:, None]  # scale first: any length from 1e-300 to 1e300 works
+    return d / np.linalg.norm(d, axis=1)[:, None]
 
 
 def _tangent_basis(axis):
@@ -223,12 +233,21 @@ class _ParamChart(_Chart):
 
     def points(self, base, st):
         uv = base[..., None, :] + st
-        out = np.asarray(self.surface(uv[..., 0], uv[..., 1]), dtype=float)
+        raw = self.surface(uv[..., 0].copy(), uv[..., 1].copy())
+        if raw is None:
+            raise ValueError("surface: returned None; it must return proper offsets of shape "
+                             "(..., 3) (did it forget to `return`?)")
+        try:
+            out = as_real_array("surface", raw)
+        except ValueError as exc:
+            raise ValueError(f"surface: returned {str(exc).split(': ', 1)[1]}") from None
         if out.shape != (*uv.shape[:-1], 3):
             raise ValueError(
                 f"surface: must return proper offsets of shape (..., 3) for u, v of shape "
                 f"{uv.shape[:-1]}; got shape {out.shape}"
             )
+        if not np.isfinite(out).all():
+            raise ValueError("surface: returned NaN or infinite proper offsets")
         return out
 
     def rebase(self, base, st):
@@ -336,15 +355,16 @@ def _check_motion(motion):
 
 
 def _time(t_obs):
-    t = np.asarray(t_obs, dtype=float)
-    if t.ndim != 0 or not np.isfinite(t):
-        raise ValueError(f"t_obs: must be one finite observation time; got {t_obs!r}")
-    return float(t)
+    return as_real_scalar("t_obs", t_obs, limit=MAX_COORDINATE)
+
+
+#: Caps of the outline's sizes: outline points and starting-grid points.
+MAX_OUTLINE_POINTS = 100_000
+MAX_GRID_POINTS = 1_000_000
 
 
 def _outline(motion, t, method, chart, grid_base, c0, n, return_points):
-    if not (isinstance(n, int | np.integer) and n >= 8):
-        raise ValueError(f"n: the number of outline points must be an integer >= 8; got {n!r}")
+    n = check_count("n", n, 8, MAX_OUTLINE_POINTS)
     # pass 1: a rough outline in the chart about c0 (-c0 must be outside the image);
     # pass 2: about the axis of the cone through it, for evenly spaced azimuths
     x1, _ = _support(motion, t, method, chart, grid_base, c0, 16)
@@ -575,13 +595,20 @@ def silhouette(
     t_obs = _time(t_obs)
     if not callable(surface):
         raise TypeError(f"surface: must be a callable (u, v) -> points; got {surface!r}")
+    ranges = []
     for name, rng in (("u_range", u_range), ("v_range", v_range)):
-        lo, hi = (float(x) for x in rng)
-        if not (np.isfinite(lo) and np.isfinite(hi) and hi > lo):
+        arr = as_real_array(name, rng)
+        if arr.shape != (2,) or not (np.all(np.isfinite(arr)) and arr[1] > arr[0]):
             raise ValueError(f"{name}: must be (low, high) with finite low < high; got {rng!r}")
-    gu, gv = (int(g) for g in grid)
-    if gu < 3 or gv < 3:
-        raise ValueError(f"grid: needs at least 3 x 3 starting points; got {grid!r}")
+        ranges.append(tuple(float(x) for x in arr))
+    u_range, v_range = ranges
+    try:
+        gu, gv = grid
+    except (TypeError, ValueError):
+        raise ValueError(f"grid: must be a pair (n_u, n_v); got {grid!r}") from None
+    gu = check_count("grid", gu, 3)
+    gv = check_count("grid", gv, 3)
+    errors.check_size("grid", gu * gv, MAX_GRID_POINTS, what="starting points")
     chart = _ParamChart(surface, u_range, v_range, bool(clip))
     uu, vv = np.meshgrid(
         np.linspace(u_range[0], u_range[1], gu), np.linspace(v_range[0], v_range[1], gv),
@@ -615,9 +642,12 @@ def _weld(V, F, rel):
     return canon[F]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class MeshOutline:
     """Contour edges of a triangle mesh as seen from the origin.
+
+    An immutable value: the arrays are read-only copies; outlines with equal arrays are
+    equal.
 
     Attributes
     ----------
@@ -635,6 +665,25 @@ class MeshOutline:
     vertices: np.ndarray
     directions: np.ndarray
     boundary: np.ndarray
+
+    def __post_init__(self):
+        for name, dtype in (("edges", np.intp), ("vertices", np.intp),
+                            ("directions", float), ("boundary", bool)):
+            object.__setattr__(self, name, frozen(np.array(getattr(self, name), dtype=dtype)))
+
+    def __eq__(self, other):
+        if type(other) is not type(self):
+            return NotImplemented
+        return all(np.array_equal(getattr(self, k), getattr(other, k))
+                   for k in ("edges", "vertices", "directions", "boundary"))
+
+    def __hash__(self):
+        return hash(tuple(getattr(self, k).tobytes()
+                          for k in ("edges", "vertices", "directions", "boundary")))
+
+    def __reduce__(self):
+        return (MeshOutline, tuple(np.array(getattr(self, k))
+                                   for k in ("edges", "vertices", "directions", "boundary")))
 
 
 def mesh_silhouette(mesh, faces=None, include_boundary=True, weld=1e-9):
@@ -690,7 +739,7 @@ def mesh_silhouette(mesh, faces=None, include_boundary=True, weld=1e-9):
         verts, faces = mesh.vertices, mesh.faces
     else:
         verts = mesh
-    V = _as_float_array("vertices", verts)
+    V = as_real_array("vertices", verts)
     if V.ndim != 2 or V.shape[1] != 3:
         raise ValueError(f"vertices: must have shape (N, 3); got shape {V.shape}")
     if faces is None:
@@ -705,6 +754,12 @@ def mesh_silhouette(mesh, faces=None, include_boundary=True, weld=1e-9):
     F = F[np.isfinite(V[F]).all(axis=(1, 2))]
     if F.shape[0] == 0:
         raise ValueError("mesh: no visible faces")
+    weld = as_real_scalar("weld", weld, error=ValueError)
+    if not weld >= 0:
+        raise ValueError(f"weld: must be >= 0; got {weld!r}")
+    big = float(np.nanmax(np.abs(V)))
+    if big > 0:
+        V = V / big  # one positive factor: every orientation test below is unchanged
     if weld:
         F = _weld(V, F, float(weld))
         F = F[(F[:, 0] != F[:, 1]) & (F[:, 1] != F[:, 2]) & (F[:, 2] != F[:, 0])]

@@ -60,12 +60,12 @@ __all__ = [
 
 from dataclasses import dataclass, field
 from functools import lru_cache
-from types import SimpleNamespace
+from types import MappingProxyType, SimpleNamespace
 
 import numpy as np
 import sympy as sp
 
-from .errors import RelativityError
+from .errors import RelativityError, as_real_array
 
 #: The standard symbols, with the assumptions the simplifications rely on.
 #:
@@ -102,12 +102,38 @@ _TT = sp.Symbol("tt", real=True)
 
 
 # ----------------------------------------------------------------------------- validation
+def _sympify(name, value):
+    """A sympy expression from a real number or a sympy object, never from text.
+
+    Text (sympify would parse and evaluate it), None, bool and complex numbers (whose
+    imaginary part sympify may silently drop) raise ValueError; numeric values must be
+    finite and real (RelativityError otherwise).
+    """
+    if value is None or isinstance(value, str | bytes | bool | np.bool_):
+        raise ValueError(
+            f"{name}: must be a real number or a sympy expression; got {type(value).__name__} "
+            f"{value!r}"
+        )
+    if isinstance(value, complex | np.complexfloating):
+        raise ValueError(f"{name}: must be real; got the complex value {value!r}")
+    if isinstance(value, np.ndarray) and value.ndim == 0:
+        value = value[()]
+        if isinstance(value, np.complexfloating | np.bool_):
+            raise ValueError(f"{name}: must be a real number; got {value!r}")
+    try:
+        e = sp.sympify(value, strict=True)
+    except (sp.SympifyError, TypeError, ValueError) as exc:
+        raise ValueError(f"{name}: must be a number or a sympy expression; got {value!r}") from exc
+    if isinstance(e, sp.logic.boolalg.Boolean) and not isinstance(e, sp.Expr):
+        raise ValueError(f"{name}: must be a number or a sympy expression; got {value!r}")
+    if e.is_number and not (e.is_finite and e.is_extended_real):
+        raise RelativityError(f"{name}: must be a finite real number; got {value!r}")
+    return e
+
+
 def _check_speed(name, beta):
     """sympify ``beta`` (scalar); numeric values must be finite with |beta| < 1."""
-    try:
-        b = sp.sympify(beta)
-    except (sp.SympifyError, TypeError) as exc:
-        raise ValueError(f"{name}: must be a number or a sympy expression; got {beta!r}") from exc
+    b = _sympify(name, beta)
     if b.is_number:
         v = complex(b.evalf())
         if not (np.isfinite(v.real) and v.imag == 0):
@@ -130,16 +156,7 @@ def _check_vector3(name, value):
             raise ValueError(f"{name}: must be a 3-vector; got {value!r}") from exc
         if len(items) != 3:
             raise ValueError(f"{name}: must have 3 components; got {len(items)}")
-    out = []
-    for item in items:
-        try:
-            e = sp.sympify(item)
-        except (sp.SympifyError, TypeError) as exc:
-            raise ValueError(f"{name}: components must be numbers or sympy expressions; "
-                             f"got {item!r}") from exc
-        if e.is_number and not (e.is_finite and e.is_extended_real):
-            raise RelativityError(f"{name}: components must be finite real numbers; got {item!r}")
-        out.append(e)
+    out = [_sympify(f"{name}[{k}]", item) for k, item in enumerate(items)]
     return sp.Matrix(out)
 
 
@@ -251,9 +268,7 @@ def _present_position(xp, beta, t_obs, a):
 
 def _map_inputs(xp, beta, t_obs, a):
     beta = _check_speed("beta", beta)
-    t_obs = sp.sympify(t_obs)
-    if t_obs.is_number and not (t_obs.is_finite and t_obs.is_extended_real):
-        raise RelativityError(f"t_obs: must be a finite real number; got {t_obs!r}")
+    t_obs = _sympify("t_obs", t_obs)
     xp = _check_vector3("xp", sym.xp if xp is None else xp)
     a = _check_vector3("a", (0, 0, 0) if a is None else a)
     return xp, beta, t_obs, a
@@ -461,7 +476,9 @@ def apparent_rod(beta=sym.beta, t_obs=sym.t_obs, ell=sym.ell, lam=sym.lam):
     -13.8114...
     """
     beta = _check_speed("beta", beta)
-    t_obs = sp.sympify(t_obs)
+    t_obs = _sympify("t_obs", t_obs)
+    ell = _sympify("ell", ell)
+    lam = _sympify("lam", lam)
     q = beta * t_obs + ell * lam * sp.sqrt(1 - beta**2)
     # The derived map for a point whose lab position at t_obs is (Q, 0, 0): the square root
     # of the light-cone solution is |Q|; on each sign of Q it is +-Q.
@@ -771,18 +788,37 @@ def lambdify_map(expr, args):
         funcs = [sp.lambdify(args, e, modules="numpy") for e in expr]
 
         def f(*values):
-            comps = np.broadcast_arrays(*[np.asarray(g(*values), dtype=float) for g in funcs])
+            vals = _numeric_args(args, values)
+            comps = np.broadcast_arrays(*[_real_result(g(*vals)) for g in funcs])
             return np.stack(comps, axis=-1)
     else:
-        g = sp.lambdify(args, sp.sympify(expr), modules="numpy")
+        g = sp.lambdify(args, _sympify("expr", expr), modules="numpy")
 
         def f(*values):
-            out = np.asarray(g(*values), dtype=float)
-            shape = np.broadcast_shapes(*[np.shape(x) for x in values])
+            vals = _numeric_args(args, values)
+            out = _real_result(g(*vals))
+            shape = np.broadcast_shapes(*[np.shape(x) for x in vals])
             return np.broadcast_to(out, shape).copy()
 
     f.__doc__ = f"numpy evaluation of {expr} at ({', '.join(map(str, args))})"
     return f
+
+
+def _numeric_args(args, values):
+    if len(values) != len(args):
+        raise ValueError(f"values: the function takes {len(args)} argument(s) "
+                         f"({', '.join(map(str, args))}); got {len(values)}")
+    return [as_real_array(str(a), v) for a, v in zip(args, values, strict=True)]
+
+
+def _real_result(out):
+    arr = np.asarray(out)
+    if arr.dtype.kind == "c":
+        if np.any(arr.imag != 0):
+            raise RelativityError("the expression is complex (not real) at these values, "
+                                  "e.g. a square root of a negative number (|beta| >= 1?)")
+        arr = arr.real
+    return np.asarray(arr, dtype=float)
 
 
 # --------------------------------------------------------- the cone-tangency argument (18-21)
@@ -850,6 +886,12 @@ class Cone:
     cos_half_angle: sp.Expr
     sin_half_angle: sp.Expr
     frame: tuple = field(default=None)
+
+    def __post_init__(self):
+        # immutable all the way down: sympy's default Matrix can be changed in place
+        object.__setattr__(self, "axis", sp.ImmutableMatrix(self.axis))
+        if self.frame is not None:
+            object.__setattr__(self, "frame", tuple(sp.ImmutableMatrix(e) for e in self.frame))
 
     @classmethod
     def from_angles(cls, polar, azimuth, half_angle):
@@ -919,7 +961,7 @@ def tangent_cone_rest(center, radius):
     (sqrt(14)/4, [sqrt(2)/2, 0, sqrt(2)/2])
     """
     c = _check_vector3("center", center)
-    radius = sp.sympify(radius)
+    radius = _sympify("radius", radius)
     d2 = c.dot(c)
     if radius.is_number and not radius > 0:
         raise ValueError(f"radius: must be > 0; got {radius}")
@@ -1013,8 +1055,8 @@ def _neg(beta):
     if isinstance(beta, sp.MatrixBase):
         return -beta
     if np.ndim(beta) == 1:
-        return [-sp.sympify(b) for b in beta]
-    return -sp.sympify(beta)
+        return [-_sympify("beta", b) for b in beta]
+    return -_sympify("beta", beta)
 
 
 def boost_cone(cone, beta):
@@ -1088,6 +1130,11 @@ class SilhouetteProof:
     psi_derivative: sp.Expr
     axis_norm_residual: sp.Expr
     cos_half_angle: sp.Expr
+
+    def __post_init__(self):
+        object.__setattr__(self, "symbols", MappingProxyType(dict(self.symbols)))
+        for name in ("rest_generator", "image_direction", "phi"):
+            object.__setattr__(self, name, sp.ImmutableMatrix(getattr(self, name)))
 
     @property
     def residuals(self):
