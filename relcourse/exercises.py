@@ -164,6 +164,82 @@ def _as_real_array(name, value, error):
         raise error(f"{name}: must be a number or a rectangular array of numbers") from exc
 
 
+def _describe(value):
+    text = repr(value)
+    return text if len(text) <= 30 else text[:27] + "..."
+
+
+def _number_element(name, el, error):
+    """One element of an answer or expected value as a float; ``error`` otherwise.
+
+    Text, bools, None and complex numbers are never numbers here (``True`` is not 1 and
+    ``"0.5"`` is not 0.5); a sympy expression must have no free symbols.
+    """
+    if el is None:
+        raise error(f"{name}: must be a number, not None")
+    if isinstance(el, list | tuple | np.ndarray):
+        raise error(f"{name}: must be a number or a rectangular array of numbers")
+    if isinstance(el, str | bytes | np.str_ | np.bytes_):
+        raise error(f"{name}: must be a number, not text ({_describe(el)})")
+    if isinstance(el, bool | np.bool_):
+        raise error(f"{name}: must be a number, not a bool ({el!r})")
+    if isinstance(el, complex | np.complexfloating):
+        raise error(f"{name}: must be real; got a complex value")
+    if isinstance(el, float | int | np.floating | np.integer):
+        try:
+            return float(el)
+        except OverflowError:
+            raise error(f"{name}: must be a number within the float64 range") from None
+    free = getattr(el, "free_symbols", None)
+    if free:
+        names = ", ".join(sorted(str(sym) for sym in free))
+        raise error(
+            f"{name}: is a symbolic expression with free symbols ({names}); "
+            f"substitute numbers first, e.g. expr.subs({{...}}), then float(...)"
+        )
+    try:
+        return float(el)
+    except OverflowError:
+        raise error(f"{name}: must be a number within the float64 range") from None
+    except (TypeError, ValueError):
+        raise error(
+            f"{name}: must be a real number; got {type(el).__name__} {_describe(el)}"
+        ) from None
+
+
+def _strict_real_array(name, value, error):
+    """``value`` as a float64 array of real numbers (no text, bools, None, complex)."""
+    if value is None:
+        raise error(f"{name}: must be a number or an array of numbers, not None")
+    if isinstance(value, str | bytes | np.str_ | np.bytes_):
+        raise error(f"{name}: must be a number or an array of numbers, not text "
+                    f"({_describe(value)})")
+    if isinstance(value, bool | np.bool_):
+        raise error(f"{name}: must be a number, not a bool ({value!r})")
+    if isinstance(value, np.ndarray):
+        arr = value
+    else:
+        try:
+            arr = np.asarray(value, dtype=object)
+        except ValueError:
+            raise error(f"{name}: must be a number or a rectangular array of numbers") from None
+        if arr.dtype != object:  # pragma: no cover - numpy always honours dtype=object
+            arr = arr.astype(object)
+    kind = arr.dtype.kind
+    if kind in "US":
+        raise error(f"{name}: must be numbers, not text ({_describe(value)})")
+    if kind == "b":
+        raise error(f"{name}: must be numbers, not bools ({_describe(value)})")
+    if kind == "c":
+        raise error(f"{name}: must be real; got a complex value")
+    if kind in "iuf":
+        return arr.astype(float)
+    if kind != "O":
+        raise error(f"{name}: must be numbers; got an array of dtype {arr.dtype}")
+    flat = [_number_element(name, el, error) for el in arr.ravel().tolist()]
+    return np.array(flat, dtype=float).reshape(arr.shape)
+
+
 def _check_tolerance(name, value):
     if isinstance(value, bool) or not isinstance(value, int | float | np.floating | np.integer):
         raise ValueError(f"{name}: must be a real number >= 0; got {value!r}")
@@ -242,12 +318,17 @@ def check(answer, expected, *, rtol=1e-6, atol=0.0, name="answer", hint=None):
         value.
     ValueError
         If ``expected``, ``rtol``, ``atol`` or ``name`` is invalid (an error of the exercise's
-        author, not of the student).
+        author, not of the student): ``expected`` must be real numbers (NaN allowed, for a
+        point that is not visible) or a token.
 
     Notes
     -----
-    A course helper, not a formula of the paper. Shapes must agree, except for length-1
-    axes (a sympy column ``Matrix`` is accepted for a flat vector).
+    Only real numbers count as answers: text (``"0.5"``, ``b"0.5"``, ``["0.5"]``), bools
+    (``True`` is not 1), ``None`` and complex values are wrong answers with a message
+    saying so. A NaN in the expected value (a point that is not visible) must be matched
+    by a NaN; elsewhere NaN never matches. sympy numbers and expressions without free
+    symbols are accepted. A course helper, not a formula of the paper. Shapes must agree,
+    except for length-1 axes (a sympy column ``Matrix`` is accepted for a flat vector).
 
     Examples
     --------
@@ -278,7 +359,7 @@ def check(answer, expected, *, rtol=1e-6, atol=0.0, name="answer", hint=None):
             )
         e = _unseal(expected)
     else:
-        e = _as_real_array("expected", expected, ValueError)
+        e = _strict_real_array("expected", expected, ValueError)
 
     if answer is ...:
         print(f"… {name}: not answered yet. Replace ... with your answer and run the cell again.")
@@ -294,7 +375,7 @@ def check(answer, expected, *, rtol=1e-6, atol=0.0, name="answer", hint=None):
         # "<name>: must be ..." -> "<name>: not correct yet. It must be ..."
         return wrong("It " + message.split(": ", 1)[1] + ".")
 
-    a = _as_real_array(name, answer, not_numeric)
+    a = _strict_real_array(name, answer, not_numeric)
     if a.shape != e.shape:
         if np.squeeze(a).shape == np.squeeze(e).shape:
             a = a.reshape(e.shape)
