@@ -39,7 +39,7 @@ __all__ = [
 
 import numpy as np
 
-from .errors import as_real_array, as_times, broadcast_checked
+from .errors import as_points, as_real_array, as_times, broadcast_checked
 from .motion import (
     EmissionEvent,
     Motion,
@@ -318,8 +318,8 @@ def apparent_separation(motion, xp_a, xp_b, t_obs, method="auto"):
     if method not in _METHODS:
         raise ValueError(f"method: must be one of {_METHODS}; got {method!r}")
     _check_motion(motion)
-    xa = motion.check_points(xp_a)
-    xb = motion.check_points(xp_b)
+    xa = motion.check_points(as_points("xp_a", xp_a))
+    xb = motion.check_points(as_points("xp_b", xp_b))
     broadcast_checked(("xp_a", xa.shape[:-1]), ("xp_b", xb.shape[:-1]))
     shape = np.broadcast_shapes(xa.shape, xb.shape)
     xa, xb = np.broadcast_to(xa, shape), np.broadcast_to(xb, shape)

@@ -303,10 +303,13 @@ class _Hyperbolic(_Immutable, Motion):
         numpy.ndarray, shape (..., 3)
         """
         xp = self.check_points(xp)
-        t, xp = as_times("t", t, xp)
+        t, xp = as_times("t", t, xp, limit=None)
         self._check_scale("t", t)
         a1, l_eff, sx = self._params(xp)
-        x, _, _ = self._x_and_vx(t, a1, l_eff, sx)
+        with np.errstate(over="ignore", invalid="ignore"):
+            x, _, _ = self._x_and_vx(t, a1, l_eff, sx)
+        if not np.isfinite(x).all():
+            raise RelativityError("t: the position is beyond the float64 range at this time")
         return np.stack(np.broadcast_arrays(x, self.x0[1] + xp[..., 1],
                                             self.x0[2] + xp[..., 2]), axis=-1)
 
@@ -319,7 +322,7 @@ class _Hyperbolic(_Immutable, Motion):
         (l = 0 for every point of :class:`EqualAcceleration`).
         """
         xp = self.check_points(xp)
-        t, xp = as_times("t", t, xp)
+        t, xp = as_times("t", t, xp, limit=None)
         self._check_scale("t", t)
         a1, l_eff, sx = self._params(xp)
         _, vx, _ = self._x_and_vx(t, a1, l_eff, sx)
@@ -338,7 +341,7 @@ class _Hyperbolic(_Immutable, Motion):
         23.7189981...
         """
         xp = self.check_points(xp)
-        t, xp = as_times("t", t, xp)
+        t, xp = as_times("t", t, xp, limit=None)
         self._check_scale("t", t)
         a1, _, _ = self._params(xp)
         return np.arcsinh((self.alpha * t + self._u0) / a1)
@@ -382,14 +385,14 @@ class _Hyperbolic(_Immutable, Motion):
         l_eff = self._l_or_none(l_eff)
         y = self.x0[1] + xp[..., 1]
         z = self.x0[2] + xp[..., 2]
-        rho2 = y * y + z * z
         fast_hyp = self._fast_hyp(a1, y, z)
-        rho = np.sqrt(rho2) if fast_hyp else np.hypot(y, z)
+        rho = np.sqrt(y * y + z * z) if fast_hyp else np.hypot(y, z)
         fv = self._horizon(sx)
         vis = t_obs > fv
         all_vis = bool(vis.all())
         with np.errstate(over="ignore", invalid="ignore"):
-            t_eff = t_obs if all_vis else np.where(vis, t_obs, fv + 1.0)
+            # invisible points are evaluated (then discarded) one 1/alpha after the horizon
+            t_eff = t_obs if all_vis else np.where(vis, t_obs, fv + 1.0 / al)
         a1min = float(np.min(a1, initial=1.0))
         big = al * max(t_max, float(np.max(np.abs(xp), initial=0.0)),
                        float(np.max(np.abs(self.x0))))
@@ -398,9 +401,10 @@ class _Hyperbolic(_Immutable, Motion):
             G = al * (t_eff - fv)
             H = al * (t_eff + sx) - self._em
             a1sq = a1 * a1
-            c = G * H - (al * al) * rho2
+            ar = al * rho                   # alpha * rho <= ~1.7e150: its square is safe
+            c = G * H - ar * ar
             Q = c - a1sq
-            b = (2.0 * al) * rho * a1
+            b = 2.0 * ar * a1
             cp = c + a1sq
             sqd = _hyp(cp, b, fast)
             neg = Q <= 0

@@ -103,6 +103,18 @@ def _element_float(name, el, error):
         raise error(f"{name}: cannot convert {_describe(el)} to a float") from exc
 
 
+def _has_bool(seq):
+    """Whether a (nested) list or tuple holds a bool, which numpy would turn into 0 or 1."""
+    for el in seq:
+        if isinstance(el, bool | np.bool_):
+            return True
+        if isinstance(el, list | tuple) and _has_bool(el):
+            return True
+        if isinstance(el, np.ndarray) and el.dtype.kind == "b":
+            return True
+    return False
+
+
 def as_real_array(name, value, error=ValueError):
     """``value`` as a float64 array, accepting real numbers only.
 
@@ -162,6 +174,8 @@ def as_real_array(name, value, error=ValueError):
             f"got {_describe(value)}"
         ) from exc
     kind = arr.dtype.kind
+    if kind in "iuf" and isinstance(value, list | tuple) and _has_bool(value):
+        raise error(f"{name}: must be real numbers, not bool; got {_describe(value)}")
     if kind == "f":
         return arr.astype(np.float64, copy=False)
     if kind in "iu":
@@ -320,14 +334,24 @@ def check_count(name, value, minimum, maximum=None):
 def frozen(arr):
     """A read-only view of ``arr`` that cannot be made writeable again.
 
-    ``arr`` itself is marked read-only (pass an array this module owns, e.g. a copy);
-    the returned view's base is read-only, so ``view.setflags(write=True)`` raises.
+    An array that owns its memory (pass one the library just made) is marked read-only
+    in place; a view of other writeable memory is copied first. The result's memory
+    owner is read-only, so ``result.setflags(write=True)`` raises.
     """
     arr = np.asarray(arr)
-    if arr.base is not None and not arr.base.flags.writeable and not arr.flags.writeable:
-        return arr
-    arr.flags.writeable = False
-    return arr.view()
+    owner = arr
+    while isinstance(owner.base, np.ndarray):
+        owner = owner.base
+    if owner is not arr and owner.flags.writeable:
+        arr = arr.copy()  # a view of writeable memory: freeze a copy, not the caller's data
+        owner = arr
+    owner.flags.writeable = False
+    if arr is owner:
+        return arr.view()
+    if arr.flags.writeable:
+        arr = arr.view()
+        arr.flags.writeable = False
+    return arr
 
 
 class _Immutable:

@@ -305,14 +305,16 @@ def _solve_delay(problem, tau0=None, max_iter=400):
         hi = np.where(np.isfinite(g) & (g > lo), np.maximum(g, lo * (1 + 4 * _EPS)), hi)
     h_hi, _, _ = problem(hi, todo)
     need = ~(h_hi > 0)
+    top = 2.0**1023  # the largest power of two in float64
     for _ in range(2100):
         if not need.any():
             break
         sel = np.flatnonzero(need)
-        lo[sel] = hi[sel]
-        hi[sel] = 2.0 * hi[sel]
-        if not np.all(hi[sel] < 1e305):
+        if np.any(hi[sel] >= top):
             break
+        lo[sel] = hi[sel]
+        with np.errstate(over="ignore"):
+            hi[sel] = np.minimum(2.0 * hi[sel], top)
         h_new, _, _ = problem(hi[sel], todo[sel])
         need[sel] = ~(h_new > 0)
     if need.any():
@@ -497,15 +499,20 @@ class Inertial(_Immutable, Motion):
         return f"Inertial(beta={self.beta.tolist()}, a={self.a.tolist()})"
 
     def position(self, xp, t):
-        """Lab position, shape (..., 3). See the class docstring."""
+        """Lab position, shape (..., 3), at any finite lab time ``t``. See the class
+        docstring."""
         xp = self.check_points(xp)
-        t, xp = as_times("t", t, xp)
-        return self._actual_at(xp, t)
+        t, xp = as_times("t", t, xp, limit=None)
+        with np.errstate(over="ignore", invalid="ignore"):
+            p = self._actual_at(xp, t)
+        if not np.isfinite(p).all():
+            raise RelativityError("t: the position is beyond the float64 range at this time")
+        return p
 
     def velocity(self, xp, t):
         """Lab velocity: ``beta`` for every point, shape (..., 3)."""
         xp = self.check_points(xp)
-        t, xp = as_times("t", t, xp)
+        t, xp = as_times("t", t, xp, limit=None)
         return np.broadcast_to(self.beta, xp.shape).copy()
 
     def _actual_at(self, xp, t_obs):
@@ -713,14 +720,14 @@ class Worldline(_Immutable, Motion):
     def position(self, xp, t):
         """Lab position from the wrapped function, validated, shape (..., 3)."""
         xp = self.check_points(xp)
-        t, xp = as_times("t", t, xp)
+        t, xp = as_times("t", t, xp, limit=None)
         out = self._position(np.array(xp), np.array(t))
         return _checked_output("Worldline position function", out, xp, t)
 
     def velocity(self, xp, t):
         """Lab velocity from the wrapped function, validated (|v| < 1), shape (..., 3)."""
         xp = self.check_points(xp)
-        t, xp = as_times("t", t, xp)
+        t, xp = as_times("t", t, xp, limit=None)
         out = self._velocity(np.array(xp), np.array(t))
         return _checked_output("Worldline velocity function", out, xp, t, speed=True)
 

@@ -613,7 +613,7 @@ def test_errata_rows_57_58_vertical_line():
 
 def test_paper_eq_44_curvature_of_the_apparent_line_numerically():
     # curvature kappa = |x''| / (1 + x'^2)^(3/2) of the apparent curve x(y) at t_obs = 0,
-    # from apparent points by Richardson-extrapolated differences (NUMERICS.md: ~1e-7)
+    # from apparent points by Richardson-extrapolated differences (docs/numerics.md: ~1e-7)
     for alpha in (0.2, 0.5, 1.5):
         m = rc.BornRigid(alpha)
         for y in (-3.0, -0.7, 0.0, 0.4, 2.0):
