@@ -718,7 +718,7 @@ def corrected_visibility_threshold(alpha, v0=0.0, x0=0.0):
 
     Notes
     -----
-    ERRATA rows 53 and 66; NUMERICS.md.
+    ERRATA rows 53 and 66; docs/numerics.md.
 
     Examples
     --------

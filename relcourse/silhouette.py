@@ -14,7 +14,7 @@ module finds outlines numerically, without assuming that, so the claim can be te
   :math:`\chi` in the stereographic chart about :math:`\hat{\mathbf c}`. They are
   refined by a safeguarded Newton iteration from the best point of a coarse grid, so the
   outline is exact to rounding (a grid maximum is only good to about 4e-5 of the radius,
-  NUMERICS.md).
+  docs/numerics.md).
 - :func:`mesh_silhouette`: the contour edges of any triangle mesh (e.g. an apparent cube):
   edges whose two faces face opposite ways as seen from the origin.
 - :func:`fit_circle_on_sky`: the best cone through unit vectors (axis, angular radius,
@@ -451,7 +451,7 @@ def sphere_silhouette(
     :math:`\epsilon_{ijk}x^i\partial_\theta x^j\partial_\phi x^k = 0`) holds, on the convex
     hull of the image. Penrose (1959; the paper's section 2.2, eqs. 18-21) predicts a circle:
     check it with :func:`fit_circle_on_sky`. The result is exact to about 1e-15 rad, far
-    better than the maximum over a grid (4e-5 of the radius on 120x240, NUMERICS.md).
+    better than the maximum over a grid (4e-5 of the radius on 120x240, docs/numerics.md).
 
     Examples
     --------
