@@ -44,6 +44,7 @@ from .motion import (
     EmissionEvent,
     Motion,
     _check_conditioning,
+    _check_resolved,
     _solve_delay,
     one_minus_n_dot_v,  # noqa: F401  (re-exported for compatibility)
 )
@@ -101,6 +102,7 @@ def _solve_event(motion, xp, t_obs):
         tau, bound = _solve_delay(problem)
         _check_conditioning(motion, bound, tau, T, P)
         te, x, v, om, g = problem.event(tau)
+        _check_resolved(motion, om, T, P)
         t_em.reshape(-1)[idx] = te
         x_em.reshape(-1, 3)[idx] = x
         v_em.reshape(-1, 3)[idx] = v

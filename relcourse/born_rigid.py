@@ -50,7 +50,13 @@ from .errors import (
     frozen,
 )
 from .kinematics import _one_minus_sumsq
-from .motion import EmissionEvent, Motion, _check_conditioning, _solve_delay
+from .motion import (
+    EmissionEvent,
+    Motion,
+    _check_conditioning,
+    _check_resolved,
+    _solve_delay,
+)
 
 _EPS = np.finfo(float).eps
 
@@ -81,6 +87,12 @@ def _hyp_checked(a, b):
     return np.hypot(a, b)
 
 
+def _ratio(a, r):
+    """a / r for 0 <= a <= r, and 1 where r = 0."""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(r > 0, a / r, 1.0)
+
+
 def _one_minus_nv(x, vx, r, rho, a1, hyp):
     """1 - n.v for v = (vx, 0, 0), n = -x_vec/r, without cancellation or under/overflow.
 
@@ -94,7 +106,7 @@ def _one_minus_nv(x, vx, r, rho, a1, hyp):
         xv = xh * vx
         q = xh * (a1 / hyp)
         out = np.where(xv < 0, (q * q + rh * rh) / (1.0 - xv), 1.0 + xv)
-    if not np.all(r > 0):
+    if r.size and not float(np.min(r)) > 0:
         out = np.where(r > 0, out, 1.0)
     return out
 
@@ -118,15 +130,19 @@ class _HyperbolicDelay:
         inv = 1.0 / (m.gamma0 + X1)
         tt = t_obs * ((s1 + m._u0) * inv)
         # rounding of p_x: its terms may cancel (a point passing the observer), and so
-        # may alpha t + 2 u0 (the return to x0 after turning round)
-        perr = np.abs(t_obs) * ((np.abs(s1) + 3.0 * abs(m._u0)) * inv) + np.abs(sx)
+        # may alpha t + 2 u0 (the return to x0 after turning round); since |s1| <= X1,
+        # |t| (|s1| + 3|u0|) / (gamma0 + X1) <= (1 + 3|v0|) |t| bounds the latter
+        k = 1.0 + 3.0 * abs(m.v0)
+        perr = k * np.abs(t_obs)
+        perr += np.abs(sx) if np.ndim(sx) else abs(float(sx))
         if l_eff is None:
             self.px = sx + tt
         else:
             lt = l_eff * ((1.0 + a1) * inv)
             self.px = (sx + lt) + tt
             perr += np.abs(lt)
-        self.perr = (6.0 * _EPS) * perr
+        perr *= 6.0 * _EPS
+        self.perr = perr
         self.s1, self.X1 = s1, X1
         self._p_norm = None
 
@@ -138,7 +154,8 @@ class _HyperbolicDelay:
         return self._p_norm
 
     def evaluate(self, tau, sel=None, s0=None, X0=None):
-        """h, dh = 1 - n.v, the rounding bound of h, and x_em, v_x, X at emission."""
+        """h, dh = 1 - n.v, the rounding of h's evaluation and of its input p_x, and
+        x_em, v_x, X at emission."""
         def tk(a):
             return a if sel is None else a[sel]
 
@@ -172,43 +189,18 @@ class _HyperbolicDelay:
             hP = pn * (pn / den)
             h = (hI - hP) + px2 * (f * q)
             # 2 |p_x| q bounds the term 2 p_x D / den with its rounding (s1 + s0 may cancel)
-            err = (4.0 * _EPS) * ((hI + np.abs(px2) * q) + hP) + perr
+            err = (4.0 * _EPS) * ((hI + np.abs(px2) * q) + hP)
+            # p_x's rounding moves h by perr |x_em| / r (dh/dp_x = -x_em/r)
+            err_in = perr * _ratio(np.abs(xe), r)
             vx = s0 / X0
         dh = _one_minus_nv(xe, vx, r, rho, a1, X0)
-        return h, dh, err, xe, vx, X0
-
-    def check_closed_form(self, tau, s0, X0):
-        """The light-cone residual check of a closed-form root (all points).
-
-        A root is accepted when (1) the closed form's own rounding, about
-        eps (|s0| + X0 + |u0| + gamma0) / alpha in time (the alpha-scaled variables),
-        is within a few ulp of the problem's scale, so that the root is as accurate as
-        the data, and (2) the light-cone residual tau - |x_em|, with x_em from the
-        cancellation-free displacement, vanishes to its own rounding. Anything else
-        (tiny alpha, overflow, NaN) is marked ``bad`` for the solver.
-        """
-        m = self.m
-        s1, X1, px, rho, a1 = self.s1, self.X1, self.px, self.rho, self.a1
-        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-            D = tau * ((s1 + s0) / (X1 + X0))
-            xe = px - D
-            r = _hyp_checked(xe, rho)
-            t_abs = np.abs(self.t_obs)
-            scale = (t_abs + tau) + np.abs(px)
-            err_cf = ((np.abs(s0) + X0) + (abs(m._u0) + m.gamma0)) / m.alpha
-            res = np.abs(tau - r)
-            tol = (16.0 * _EPS) * (tau + r) + 4.0 * self.perr
-            good = (err_cf <= 8.0 * scale) & (res <= tol) & (tau >= 0)
-            vx = s0 / X0
-        dh = _one_minus_nv(xe, vx, r, rho, a1, X0)
-        return xe, r, dh, vx, ~good
+        return h, dh, err, err_in, xe, vx, X0
 
     def __call__(self, tau, sel):
-        h, dh, err, *_ = self.evaluate(tau, sel)
-        return h, dh, err
+        return self.evaluate(tau, sel)[:4]
 
     def event(self, tau):
-        _, dh, _, xe, vx, X0 = self.evaluate(tau)
+        _, dh, _, _, xe, vx, X0 = self.evaluate(tau)
         n = tau.shape[0]
         x = np.stack([xe, self.y, self.z], axis=-1)
         v = np.zeros((n, 3))
@@ -366,11 +358,47 @@ class _Hyperbolic(_Immutable, Motion):
     @staticmethod
     def _fast_hyp(a1, y, z):
         """Whether sqrt(a^2 + b^2) is safe for the hyperbola radius and rho = |(y, z)|."""
-        a1min = float(np.min(a1, initial=1.0))
-        ym = max(float(np.max(np.abs(y), initial=0.0)), float(np.max(np.abs(z), initial=0.0)))
+        if np.size(a1) == 0:
+            return True
+        a1min = float(np.min(a1))
+        ym = max(-float(np.min(y)), float(np.max(y)), -float(np.min(z)), float(np.max(z)))
         return a1min > 1e-140 and ym < 1e150
 
     # --- closed-form emission ---------------------------------------------------------
+    @staticmethod
+    def _params_sx_is_scalar(sx):
+        """``sx`` itself if it is one value broadcast to every point, else the array."""
+        if isinstance(sx, np.ndarray) and sx.ndim and sx.strides and not any(sx.strides):
+            return sx.reshape(-1)[0]
+        return sx
+
+    def _check_closed_form(self, tau, s0, X0, a1, sx, rho, t_obs):
+        """The light-cone check of closed-form roots (flat arrays); returns x_em, 1 - n.v,
+        v_x and the mask of roots to recompute.
+
+        A root is accepted when (1) the closed form's own rounding, about
+        eps (|s0| + X0 + |u0| + gamma0) / alpha in time (it works in alpha-scaled
+        variables), is within a few ulp of the problem's scale |t_obs| + tau + |x_em|, so
+        the root is as accurate as the data; then x_em = x_P + X0/alpha is accurate too;
+        and (2) its light-cone residual tau - |x_em| vanishes to its rounding. Anything
+        else (tiny alpha, overflow, NaN, a negative delay) is recomputed.
+        """
+        al = self.alpha
+        sxs = self._params_sx_is_scalar(sx)
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            xe = (X0 - self.gamma0) / al
+            xe += sxs
+            r = _hyp_checked(xe, rho)
+            err_cf = ((np.abs(s0) + X0) + (abs(self._u0) + self.gamma0)) / al
+            res = np.abs(tau - r)
+            tr = tau + r
+            sx_abs = abs(float(sxs)) if np.ndim(sxs) == 0 else np.abs(sxs)
+            tol = (16.0 * _EPS) * (tr + sx_abs) + (4.0 * _EPS) * err_cf
+            good = (err_cf <= 8.0 * (tr + np.abs(t_obs))) & (res <= tol) & (tau >= 0)
+            vx = s0 / X0
+        dh = _one_minus_nv(xe, vx, r, rho, a1, X0)
+        return xe, dh, vx, ~good
+
     def _emission_exact(self, xp, t_obs):
         # docs/numerics.md, in variables scaled by alpha: G = alpha*(t_obs - t_P - x_P),
         # H = alpha*(t_obs - t_P + x_P), a1 = alpha*R, w = alpha*((x - x_P) + (t - t_P))
@@ -394,8 +422,8 @@ class _Hyperbolic(_Immutable, Motion):
             # invisible points are evaluated (then discarded) one 1/alpha after the horizon
             t_eff = t_obs if all_vis else np.where(vis, t_obs, fv + 1.0 / al)
         a1min = float(np.min(a1, initial=1.0))
-        big = al * max(t_max, float(np.max(np.abs(xp), initial=0.0)),
-                       float(np.max(np.abs(self.x0))))
+        xmax = max(-float(xp.min()), float(xp.max())) if xp.size else 0.0
+        big = al * max(t_max, xmax, float(np.max(np.abs(self.x0))))
         fast = big < 1e70 and a1min > 1e-70
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             G = al * (t_eff - fv)
@@ -421,23 +449,27 @@ class _Hyperbolic(_Immutable, Motion):
             tau = t_eff - (s0 - self._u0) / al
         xf = xp.reshape(-1, 3)
         fl = np.reshape
-        prob = _HyperbolicDelay(self, fl(a1, -1), None if l_eff is None else fl(l_eff, -1),
-                                fl(sx, -1), fl(y, -1), fl(z, -1), fl(t_eff, -1),
-                                fl(rho, -1), fast_hyp)
         tau = np.array(tau, dtype=float).reshape(-1)
         s0, X0 = fl(s0, -1), fl(X0, -1)
-        xe, _, dh, vx, bad = prob.check_closed_form(tau, s0, X0)
+        rho_f = fl(rho, -1)
+        xe, dh, vx, bad = self._check_closed_form(tau, s0, X0, fl(a1, -1), fl(sx, -1), rho_f,
+                                                  fl(t_eff, -1))
         if not all_vis:
             bad &= vis.reshape(-1)
         if bad.any():
             idx = np.flatnonzero(bad)
-            sub = prob.subset(idx)
+            sub = _HyperbolicDelay(
+                self, fl(a1, -1)[idx], None if l_eff is None else fl(l_eff, -1)[idx],
+                fl(sx, -1)[idx], fl(y, -1)[idx], fl(z, -1)[idx], fl(t_eff, -1)[idx],
+                rho_f[idx], fast_hyp)
             t_new, bound = _solve_delay(sub, tau0=tau[idx])
             _check_conditioning(self, bound, t_new, sub.t_obs, xf[idx])
-            _, dh_n, _, xe_n, vx_n, X0_n = sub.evaluate(t_new)
+            _, dh_n, _, _, xe_n, vx_n, X0_n = sub.evaluate(t_new)
             tau[idx], dh[idx], xe[idx], vx[idx], X0[idx] = t_new, dh_n, xe_n, vx_n, X0_n
-        t_em = (prob.t_obs - tau).reshape(shape)
-        gam = (X0 / prob.a1).reshape(shape)
+        _check_resolved(self, dh if all_vis else dh[vis.reshape(-1)],
+                        t_obs if all_vis else t_obs[vis], xp if all_vis else xp[vis])
+        t_em = (fl(t_eff, -1) - tau).reshape(shape)
+        gam = (X0 / fl(a1, -1)).reshape(shape)
         om = dh.reshape(shape)
         x_em = np.empty((*shape, 3))
         x_em[..., 0] = xe.reshape(shape)

@@ -38,6 +38,7 @@ __all__ = [
     "frozen",
 ]
 
+import math
 import numbers
 
 import numpy as np
@@ -290,13 +291,16 @@ def broadcast_checked(*named_shapes):
     builds more than :data:`MAX_POINTS` elements (more than the largest input holds).
     """
     shapes = [tuple(s) for _, s in named_shapes]
+    nonempty = [s for s in shapes if s]
+    if not nonempty or all(s == nonempty[0] for s in nonempty[1:]):
+        return nonempty[0] if nonempty else ()   # nothing grows: the common fast path
     desc = " and ".join(f"{n} (shape {s})" for n, s in named_shapes)
     try:
         shape = np.broadcast_shapes(*shapes)
     except ValueError:
         raise ValueError(f"{named_shapes[-1][0]}: shapes do not broadcast: {desc}") from None
-    n = int(np.prod(shape, dtype=object))
-    if n > MAX_POINTS and n > max(int(np.prod(s, dtype=object)) for s in shapes):
+    n = math.prod(shape)
+    if n > MAX_POINTS and n > max(math.prod(s) for s in shapes):
         raise ValueError(
             f"{named_shapes[-1][0]}: {desc} broadcast to shape {shape} = {n} points, more "
             f"than the limit {MAX_POINTS} (relcourse.errors.MAX_POINTS); pass fewer "
@@ -313,7 +317,11 @@ def as_times(name, value, points, limit=MAX_COORDINATE):
     """
     t = check_finite(name, value, limit=limit)
     shape = broadcast_checked(("xp[..., 0]", points.shape[:-1]), (name, t.shape))
-    return np.broadcast_to(t, shape), np.broadcast_to(points, (*shape, 3))
+    if t.shape != shape:
+        t = np.broadcast_to(t, shape)
+    if points.shape[:-1] != shape:
+        points = np.broadcast_to(points, (*shape, 3))
+    return t, points
 
 
 def check_count(name, value, minimum, maximum=None):

@@ -45,6 +45,7 @@ from fractions import Fraction
 import numpy as np
 
 from .errors import (
+    MAX_COORDINATE,
     RelativityError,
     _Immutable,
     as_points,
@@ -264,7 +265,7 @@ class _BlackBoxDelay:
         _, r = _unit_and_norm(x)
         speed = np.sqrt(np.einsum("...i,...i->...", v, v))
         err = 2.0 * _EPS * (tau + 2.0 * r + speed * np.abs(t))
-        return tau - r, one_minus_n_dot_v(x, v), err
+        return tau - r, one_minus_n_dot_v(x, v), err, 0.0
 
     def event(self, tau):
         t_em = self.t_obs - tau
@@ -277,15 +278,18 @@ def _midpoint(lo, hi):
     """Bisection point; geometric where the bracket spans more than a factor 4."""
     with np.errstate(invalid="ignore"):
         geo = np.sqrt(lo) * np.sqrt(hi)
-    return np.where((lo > 0) & (hi > 4.0 * lo), geo, 0.5 * (lo + hi))
+    return np.where((lo > 0) & (0.25 * hi > lo), geo, 0.5 * lo + 0.5 * hi)  # no overflow
 
 
 def _solve_delay(problem, tau0=None, max_iter=400):
     """Safeguarded vectorised Newton for the delay of every point of ``problem``.
 
-    ``problem(tau, sel) -> (h, dh, err)`` for the points ``sel`` (an index array);
-    ``problem.p_norm`` is |x(t_obs)|. Returns ``(tau, bound)``: the delays and an error
-    bound on each (the rounding of h over its slope, or the bracket's width).
+    ``problem(tau, sel) -> (h, dh, err, err_in)`` for the points ``sel`` (an index array):
+    the residual, its slope, the rounding of the residual's evaluation and the part of h's
+    uncertainty that comes from rounding the inputs (inherited by any algorithm, the
+    closed forms too); ``problem.p_norm`` is |x(t_obs)|. Returns ``(tau, bound)``: the
+    delays and a bound on the solver's own error (err over the slope, or the bracket's
+    width where it did not converge).
     """
     pn = problem.p_norm
     n = pn.shape[0]
@@ -296,14 +300,14 @@ def _solve_delay(problem, tau0=None, max_iter=400):
         return tau, bound
     # Lower bracket: |x(t_obs)| <= |x_em| + |displacement| < 2 tau for speeds below 1.
     lo = 0.5 * pn[todo]
-    h_lo, _, _ = problem(lo, todo)
+    h_lo = problem(lo, todo)[0]
     lo = np.where(h_lo > 0, 0.0, lo)
     # Upper bracket: the closed form's guess if it is above, else double from 2|p|.
     hi = 2.0 * pn[todo]
     if tau0 is not None:
         g = np.asarray(tau0, dtype=float)[todo]
         hi = np.where(np.isfinite(g) & (g > lo), np.maximum(g, lo * (1 + 4 * _EPS)), hi)
-    h_hi, _, _ = problem(hi, todo)
+    h_hi = problem(hi, todo)[0]
     need = ~(h_hi > 0)
     top = 2.0**1023  # the largest power of two in float64
     for _ in range(2100):
@@ -315,7 +319,7 @@ def _solve_delay(problem, tau0=None, max_iter=400):
         lo[sel] = hi[sel]
         with np.errstate(over="ignore"):
             hi[sel] = np.minimum(2.0 * hi[sel], top)
-        h_new, _, _ = problem(hi[sel], todo[sel])
+        h_new = problem(hi[sel], todo[sel])[0]
         need[sel] = ~(h_new > 0)
     if need.any():
         raise RelativityError(
@@ -334,7 +338,7 @@ def _solve_delay(problem, tau0=None, max_iter=400):
         if act.size == 0:
             break
         ta = t[act]
-        h, dh, err = problem(ta, todo[act])
+        h, dh, err, err_in = problem(ta, todo[act])
         la = np.where(h < 0, ta, lo[act])
         ha = np.where(h > 0, ta, hi[act])
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
@@ -342,7 +346,7 @@ def _solve_delay(problem, tau0=None, max_iter=400):
             err_t[act] = np.where(dh > 0, err / dh, ha - la)
         inside = (tn > la) & (tn < ha)
         tn = np.where(inside, tn, _midpoint(la, ha))
-        noise = np.abs(h) <= 0.5 * err
+        noise = np.abs(h) <= 0.5 * (err + err_in)
         conv = (h == 0) | noise | (np.abs(tn - ta) <= 2 * _EPS * ta) | (ha - la <= 4 * _EPS * ha)
         # at the noise level a last Newton step (kept inside the bracket) costs nothing
         t[act] = np.where(h == 0, ta, np.where(conv & ~inside, ta, tn))
@@ -353,6 +357,24 @@ def _solve_delay(problem, tau0=None, max_iter=400):
     tau[todo] = t
     bound[todo] = err_t
     return tau, bound
+
+
+#: Below this, 1 - n.v (and with it the Doppler factor) is no longer resolved in float64.
+MIN_ONE_MINUS_NV = 1e-300
+
+
+def _check_resolved(motion, omnv, t_obs, xp):
+    """Raise if a visible point is seen so close to c that 1 - n.v underflows."""
+    if omnv.size and not float(np.min(omnv)) >= MIN_ONE_MINUS_NV:
+        bad = ~(omnv >= MIN_ONE_MINUS_NV)
+        i = _first_bad(bad)
+        raise RelativityError(
+            f"t_obs: {int(bad.sum())} point(s) of {type(motion).__name__} are seen "
+            f"approaching closer to c than float64 resolves (1 - n.v < "
+            f"{MIN_ONE_MINUS_NV:g}, e.g. at t_obs = {t_obs.reshape(-1)[i]:.6g}, xp = "
+            f"{xp.reshape(-1, 3)[i].tolist()}): so close to a visibility horizon the "
+            f"Doppler factor leaves float64; observe a little later"
+        )
 
 
 def _check_conditioning(motion, bound, tau, t_obs, xp):
@@ -503,6 +525,8 @@ class Inertial(_Immutable, Motion):
         docstring."""
         xp = self.check_points(xp)
         t, xp = as_times("t", t, xp, limit=None)
+        if t.size and max(-float(t.min()), float(t.max())) <= MAX_COORDINATE:
+            return self._actual_at(xp, t)   # |p| <= ~4e300: cannot overflow
         with np.errstate(over="ignore", invalid="ignore"):
             p = self._actual_at(xp, t)
         if not np.isfinite(p).all():
@@ -616,9 +640,11 @@ class _InertialDelay:
         p = m._actual_at(xp, t_obs)
         s = _pow2_scale(np.max(np.abs(p), axis=-1))
         self.m, self.t_obs, self.s = m, t_obs, s
-        # rounding of p = a + xp' + beta t_obs, whose terms may cancel
-        self.perr = 3.0 * _EPS * (np.max(np.abs(m.a)) + np.max(np.abs(xp), axis=-1)
-                                  + np.abs(t_obs)) / s
+        # rounding of each component of p = a + xp' + beta t_obs (its terms may cancel);
+        # it moves h by perr . |x_em|/|x_em|, since dh/dp = -x_em/|x_em|
+        bx = np.abs(xp) @ np.abs(m.beta)
+        self.perr = (3.0 * _EPS) * ((np.abs(m.a) + np.abs(xp))
+                                    + np.abs(m.beta) * (np.abs(t_obs) + bx)[:, None]) / s[:, None]
         self.ph = p / s[:, None]
         self.bp = self.ph @ m.beta
         self.p2 = np.einsum("...i,...i->...", self.ph, self.ph)
@@ -639,9 +665,10 @@ class _InertialDelay:
         den = th + r
         with np.errstate(invalid="ignore", divide="ignore"):
             h = ((t1 - p2) + t2) / den * s
-            err = (4.0 * _EPS * (t1 + np.abs(t2) + p2) / den + self.perr[sel]) * s
+            pe = np.einsum("...i,...i->...", np.abs(x), self.perr[sel]) / np.where(r > 0, r, 1)
+            err = (4.0 * _EPS * (t1 + np.abs(t2) + p2) / den) * s
         dh = one_minus_n_dot_v(x, m.beta, m.one_minus_beta_sq)
-        return h, dh, err
+        return h, dh, err, pe * s
 
     def event(self, tau):
         m = self.m

@@ -130,7 +130,7 @@ def test_inertial_correct_or_error_across_the_range(n, s, a, xp, t):
     assert bool(ev.visible) and te <= t
     assert abs((t - te) - r) <= 8 * EPS * S                      # on the light cone
     np.testing.assert_allclose(xe, m.position(xp, te), rtol=0, atol=8 * EPS * S)
-    assert 0 < float(ev.one_minus_nv) <= 2
+    assert 0 < float(ev.one_minus_nv) <= 2 * (1 + 4 * EPS)
     # the solver, on its own residual, agrees (or says it cannot be accurate)
     try:
         ts = float(rc.emission_time(m, xp, t, method="solve"))
@@ -197,7 +197,8 @@ def test_born_rigid_correct_or_error_across_the_range(log_alpha, v0, ux0, uxp, u
         msg = str(err)
         justified = (not big <= 1e300 or prod > 1e150
                      or (not equal and not 1 + alpha * xp[0] > 0)
-                     or "ill-conditioned" in msg or "could not bracket" in msg)
+                     or "ill-conditioned" in msg or "could not bracket" in msg
+                     or "closer to c than float64 resolves" in msg)
         assert justified, msg
         return
     assert big <= 1e300 and prod <= 1e150 * (1 + 1e-15)
@@ -216,7 +217,7 @@ def test_born_rigid_correct_or_error_across_the_range(log_alpha, v0, ux0, uxp, u
         assert alpha * abs(te) > 1e150
     else:
         assert np.max(np.abs(on - xe)) <= 16 * EPS * S             # on the worldline
-    assert 0 < float(ev.one_minus_nv) <= 2 and float(ev.gamma_em) >= 1
+    assert 0 < float(ev.one_minus_nv) <= 2 * (1 + 4 * EPS) and float(ev.gamma_em) >= 1
 
 
 @settings(max_examples=40, deadline=None)

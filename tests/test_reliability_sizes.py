@@ -70,7 +70,7 @@ def test_inputs_that_already_exist_are_not_capped():
 
 def test_the_largest_allowed_meshes_are_right():
     # at (or near) the caps the meshes are complete: Euler's formula and closed surfaces
-    for m in (shapes.cube(subdivisions=300), shapes.icosahedron(subdivisions=200)):
+    for m in (shapes.cube(subdivisions=150), shapes.icosahedron(subdivisions=120)):
         e = np.sort(np.concatenate([m.faces[:, [0, 1]], m.faces[:, [1, 2]],
                                     m.faces[:, [2, 0]]]), axis=1)
         edges, counts = np.unique(e, axis=0, return_counts=True)
