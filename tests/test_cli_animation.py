@@ -149,20 +149,36 @@ def test_camera_axes_are_fixed_and_hold_every_frame():
     s = scenes.get("doppler_fig_2_sphere")
     times = np.linspace(-10.0, 10.0, 9)
     draw = animation._camera_drawer(s.mesh(), s.motion, times, "auto",
-                                    {"projection": "angular", "doppler": True})
-    limits, points = set(), []
+                                    {"projection": "angular", "doppler": True,
+                                     "size": (48, 48)})
+    limits, extents, axes = set(), set(), []
     for k in range(len(times)):
         ax = Figure().subplots()
         draw(ax, k)
         limits.add((ax.get_xlim(), ax.get_ylim()))
-        for coll in ax.collections:
-            for path in coll.get_paths():
-                points.append(path.vertices)
-    assert len(limits) == 1
+        extents.add(tuple(ax.images[0].get_extent()))
+        axes.append(ax)
+    assert len(limits) == 1 and len(extents) == 1     # one frame and one field of view
     (x0, x1), (y0, y1) = limits.pop()
-    pts = np.concatenate(points)
-    assert x0 <= pts[:, 0].min() and pts[:, 0].max() <= x1
-    assert y0 <= pts[:, 1].min() and pts[:, 1].max() <= y1
+    left, right, bottom, top = extents.pop()
+    assert left <= x0 and x1 <= right and bottom <= y0 and y1 <= top   # no empty margin
+    # every frame's apparent vertices, in the angular camera's coordinates computed here:
+    # psi (cos chi, sin chi) with psi the angle from the view axis, in degrees
+    d = rcp.camera_image(s.mesh(), s.motion, float(times[4]), size=(16, 16)).direction
+    d = d / np.linalg.norm(d)
+    up = np.array([0.0, 0.0, 1.0])
+    right_v = np.cross(d, up)
+    right_v /= np.linalg.norm(right_v)
+    up_v = np.cross(right_v, d)
+    for t in times:
+        v = rc.apparent(s.mesh(), s.motion, float(t)).vertices
+        u = v / np.linalg.norm(v, axis=1)[:, None]
+        psi = np.degrees(np.arccos(np.clip(u @ d, -1, 1)))
+        chi = np.arctan2(u @ up_v, u @ right_v)
+        px, py = psi * np.cos(chi), psi * np.sin(chi)
+        # (the points the camera can show: an angular image ends 180 deg from its axis)
+        px, py = np.clip(px, left, right), np.clip(py, bottom, top)
+        assert x0 <= px.min() and px.max() <= x1 and y0 <= py.min() and py.max() <= y1, t
 
 
 def test_render_frames_still_returns_a_list():

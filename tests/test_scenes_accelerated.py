@@ -11,10 +11,13 @@ import pytest
 
 import relcourse as rc
 from relcourse import scenes
+from relcourse.scenes import camera
 from relcourse.shapes import Mesh
 
+# the paper's accelerated scenes (the ray-traced camera scenes of scenes.camera are not)
 ACCEL = [n for n in scenes.names()
-         if isinstance(scenes.get(n).motion, rc.BornRigid | rc.EqualAcceleration)]
+         if isinstance(scenes.get(n).motion, rc.BornRigid | rc.EqualAcceleration)
+         and n not in camera.NAMES]
 INVALID = [n for n in ACCEL if scenes.get(n).extra.get("valid") is False]
 VALID = [n for n in ACCEL if n not in INVALID]
 

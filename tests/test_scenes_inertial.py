@@ -9,10 +9,12 @@ import pytest
 
 import relcourse as rc
 from relcourse import scenes, shapes
-from relcourse.scenes import inertial
+from relcourse.scenes import camera, inertial
 
 VIEWS = {"shape", "camera", "doppler", "lightcone", "minkowski", "curve"}
-INERTIAL = [n for n in scenes.names() if isinstance(scenes.get(n).motion, rc.Inertial)]
+# the paper's inertial scenes (the ray-traced camera scenes of scenes.camera are not rows)
+INERTIAL = [n for n in scenes.names() if isinstance(scenes.get(n).motion, rc.Inertial)
+            and n not in camera.NAMES]
 FAST_NE = [0.45, -0.45, 0.9 / np.sqrt(2)]
 
 

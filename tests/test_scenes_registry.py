@@ -107,7 +107,8 @@ def test_register_checks_its_argument(monkeypatch):
 
 def test_unknown_names_get_close_matches():
     with pytest.raises(ValueError, match=r"unknown name 'fig5_sphere'; close matches: "
-                                         r"fig05_sphere, .* \(scenes.names\(\) lists all 52\)"):
+                                         r"fig05_sphere, .* \(scenes.names\(\) lists all "
+                                         rf"{len(scenes.names())}\)"):
         scenes.get("fig5_sphere")
     with pytest.raises(ValueError, match=r"unknown name 'qqq' \(scenes"):
         scenes.get("qqq")

@@ -148,19 +148,31 @@ def _camera_drawer(mesh, motion, times, method, kwargs):
         kw["direction"] = mid.direction
     limits = None
     if kw.get("projection", "angular") == "angular":
-        # Fixed axes: the extent of a coarse sample of frames (geometry only, no colours).
-        geo = {k: v for k, v in kw.items() if k in ("projection", "direction", "up")}
+        # Fixed axes: the extent of the apparent vertices over a coarse sample of frames
+        # (geometry only), and one field of view for every frame that holds them.
+        from ..render import AngularCamera
+        from ..shapes import apparent
+        from .camera import _to_axis, _up_for
+
+        body = mesh if hasattr(mesh, "vertices") else None
+        cam = AngularCamera(kw["direction"], up=_up_for(np.asarray(kw["direction"], float),
+                                                        kw.get("up")), fov_deg=90.0)
         lo, hi = np.full(2, np.inf), np.full(2, -np.inf)
-        for k in _coarse(times):
-            try:
-                img = camera_image(mesh, motion, float(times[k]), method=method, **geo)
-            except ValueError:          # nothing visible yet at this time
+        for k in _coarse(times) if body is not None else ():
+            v = np.asarray(apparent(body, motion, float(times[k]), method=method).vertices)
+            v = v[np.isfinite(v).all(axis=1) & (np.linalg.norm(v, axis=1) > 0)]
+            if not len(v):              # nothing visible yet at this time
                 continue
-            p = img.points[np.isfinite(img.points).all(axis=1)]
+            p = _to_axis(cam, "angular", v)
             lo, hi = np.minimum(lo, p.min(axis=0)), np.maximum(hi, p.max(axis=0))
         if np.all(np.isfinite(lo)):
             c, h = 0.5 * (lo + hi), 0.55 * float(np.max(hi - lo)) + 1e-9
             limits = (c[0] - h, c[0] + h), (c[1] - h, c[1] + h)
+            if kw.get("fov_deg") is None:   # the image (centred on the axis) covers them
+                reach = float(np.max(np.abs([c - h, c + h])))
+                kw["fov_deg"] = float(np.clip(2.0 * reach, 1.0, 359.0))
+            r = kw["fov_deg"] / 2            # the sky ends 180 deg from the axis
+            limits = tuple((max(a, -r), min(b, r)) for a, b in limits)
 
     def draw(ax, k):
         camera_view(mesh, motion, float(times[k]), method=method, ax=ax, **kw)

@@ -563,7 +563,7 @@ def scene_bodies(scene, texture=None):
         except TypeError:
             raise ValueError(
                 f"scene {scene.name!r}: the renderer draws inertial and Born-rigid bodies "
-                f"exactly; this scene's motion is a {type(sb.motion).__name__}") from None
+                f"exactly, not {type(sb.motion).__name__}") from None
     return out
 
 

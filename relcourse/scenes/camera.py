@@ -227,8 +227,8 @@ register(Scene(
 
 # ---------------------------------------------------------------------- the rocket
 _ALPHA = 0.5
-_ROCKET = ((-1.0, 2.0), 0.5)               # proper l range (rear, nose) and cross-section
-_m_rocket = BornRigid(_ALPHA, v0=0.0, x0=(1.0, 2.5, 0.0))
+_ROCKET = ((-1.2, 2.8), 0.8)               # proper l range (rear, nose) and cross-section
+_m_rocket = BornRigid(_ALPHA, v0=0.0, x0=(1.0, 2.0, 0.0))
 
 
 def _rocket():
@@ -237,7 +237,7 @@ def _rocket():
 
 
 _fv = float(np.min(_m_rocket.first_visible(_rocket().vertices)))
-_t_rocket = (_fv + 0.02, _fv + 0.3, 0.0, 3.0, 8.0)
+_t_rocket = (_fv + 0.02, -0.8, -0.5, 0.0, 2.0, 8.0)
 register(Scene(
     name="rocket_horizon",
     figure="Born-rigid rocket",
@@ -246,16 +246,17 @@ register(Scene(
     body=_rocket,
     t_obs=_t_rocket,
     view="camera",
-    note="Not a figure of the paper. A rocket 3 long (rear at l = -1, nose at l = 2, "
-         "1 + alpha l >= 0.5 everywhere) at rest at x0 = (1, 2.5, 0) at lab time 0, its "
+    note="Not a figure of the paper. A rocket 4 long (rear at l = -1.2, nose at l = 2.8, "
+         "1 + alpha l >= 0.4 everywhere) at rest at x0 = (1, 2, 0) at lab time 0, its "
          "reference point accelerating at alpha = 0.5 along +x (the rear harder, "
          "alpha/(1 + alpha l)). On its hyperbola it came in from x = +infinity at nearly "
          "c: its light reaches the observer only from t_obs = x0 - 1/alpha = -1 on "
          "(first_visible), when the rocket appears at infinity straight ahead (+x), "
-         "then seems to rush in, stops beside the observer and recedes.",
-    extra={"camera_direction": ((float(np.cos(np.radians(35.0))),
-                                 float(np.sin(np.radians(35.0))), 0.0),),
-           "camera_up": _Z_UP, "fov_deg": 90.0, "projection": "angular",
+         "stretched many times its length; it then seems to rush in, passes beside the "
+         "observer (t_obs = 2) and recedes, looking shorter.",
+    extra={"camera_direction": ((float(np.cos(np.radians(30.0))),
+                                 float(np.sin(np.radians(30.0))), 0.0),),
+           "camera_up": _Z_UP, "fov_deg": 80.0, "projection": "angular",
            "texture": _checker(0.25, ((0.92, 0.92, 0.90), (0.80, 0.25, 0.15))),
            "emission": _REFLECT, "effects": "geometry", "first_visible": _fv},
 ))
