@@ -536,7 +536,7 @@ def scene_bodies(scene, texture=None):
     >>> from relcourse import scenes
     >>> from relcourse.plotting.camera import scene_bodies
     >>> [b.name for b in scene_bodies(scenes.get("terrell_cube"))]
-    ['cube']
+    ['terrell_cube']
     """
     from .. import render as rr
 
