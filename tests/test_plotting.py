@@ -375,10 +375,25 @@ def test_camera_view_backends_and_errors():
     np.testing.assert_array_equal(ax.images[0].get_array(), img.rgb)
     pf = rcp.camera_view(s, m, 0.0, backend="plotly", silhouette=True, size=(48, 40))
     assert isinstance(pf, go.Figure)
-    assert [t.name for t in pf.data] == ["image", "edges", "silhouette", "fitted circle"]
+    assert [t.name for t in pf.data] == ["image", "silhouette", "fitted circle", "view axis"]
     pimg = rcp.camera_image(s, m, 0.0, silhouette=True, size=(48, 40))
-    assert len(pf.data[0].i) == 2 * int(pimg.image.hit.sum())   # two triangles per pixel
-    np.testing.assert_allclose(pf.data[2].x, pimg.silhouette[:, 0])
+    # the image trace is the rendered picture (a PNG, bottom row first) on the image extent
+    import base64
+    import io
+
+    from PIL import Image
+
+    tr = pf.data[0]
+    head, data = tr.source.split(",", 1)
+    assert head == "data:image/png;base64"
+    with Image.open(io.BytesIO(base64.b64decode(data))) as png:
+        shown = np.asarray(png.convert("RGB"))
+    np.testing.assert_array_equal(shown[::-1], np.round(pimg.rgb * 255).astype(np.uint8))
+    x0, x1, y0, y1 = pimg.extent
+    np.testing.assert_allclose([tr.x0 - tr.dx / 2, tr.x0 + 47.5 * tr.dx], [x0, x1])
+    np.testing.assert_allclose([tr.y0 - tr.dy / 2, tr.y0 + 39.5 * tr.dy], [y0, y1])
+    assert list(pf.layout.xaxis.range) == [x0, x1] and pf.layout.yaxis.scaleanchor == "x"
+    np.testing.assert_allclose(pf.data[1].x, pimg.silhouette[:, 0])
     with pytest.raises(ValueError, match="backend"):
         rcp.camera_view(s, m, 0.0, backend="svg")
     with pytest.raises(ValueError, match="projection"):

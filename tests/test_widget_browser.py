@@ -366,7 +366,8 @@ def expected():
         ex = getattr(widgets, fn)()
         if kind in NOTEBOOK_T_OBS:
             ex.controls["t_obs"].value = NOTEBOOK_T_OBS[kind]
-        traces = [[t.name or "", -1 if t.x is None else len(t.x)] for t in ex.figure.data]
+        traces = [[t.name or "", -1 if getattr(t, "x", None) is None else len(t.x)]
+                  for t in ex.figure.data]          # (an Image trace has no x)
         title0 = ex.figure.layout.title.text
         ex.controls["t_obs"].value = NEW_T_OBS[kind]
         out[kind] = {"traces": traces, "title": title0,

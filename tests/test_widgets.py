@@ -109,6 +109,95 @@ def test_update_camera_circle_penrose():
     assert "fitted circle" in moving["status"]
 
 
+def _png(source):
+    import base64
+    import io
+
+    from PIL import Image
+
+    head, data = source.split(",", 1)
+    assert head == "data:image/png;base64"
+    with Image.open(io.BytesIO(base64.b64decode(data))) as im:
+        return np.asarray(im.convert("RGB"))[::-1]          # stored bottom row first
+
+
+def test_explore_camera_step_shows_the_ray_traced_image(comms):
+    from relcourse import render as rr
+    from relcourse.widgets._figure import record_messages
+    from relcourse.widgets.latency import _recording_comm
+
+    ex = widgets.explore_camera(resolution=12, image_size=64, speed=0.9, t_obs=-2.0)
+    fw = ex.figure
+    rec = _recording_comm()
+    record_messages(fw, rec)
+    assert [t.type for t in fw.data] == ["image", "scatter", "scatter", "scatter"]
+    first = _png(fw.data[0].source)
+    ex.controls["t_obs"].value = 1.5
+    assert ex.n_updates == 1
+    # the picture on the figure is the renderer's image of this slider position, made here
+    # from the motion and the camera the step used (a globe's grid on the sphere)
+    img = ex.data["image"]
+    mesh = widgets.body_mesh("sphere", 1.0, 12)
+    motion = rc.Inertial([0.9, 0, 0], a=[0, 5, 0])
+    body = rr.Body(mesh, motion, texture=rr.latlong(9, 18),
+                   emission=rr.Reflectance(light=(-0.35, -1.0, 0.55), ambient=0.45))
+    want = rr.render(body, img.camera, 1.5, size=(64, 64), effects="geometry",
+                     exposure=img.image.exposure, background=(16 / 255, 16 / 255, 20 / 255))
+    shown = _png(fw.data[0].source)
+    np.testing.assert_array_equal(shown, np.round(want.rgb * 255).astype(np.uint8))
+    assert not np.array_equal(shown, first)                  # the step changed the picture
+    # placed on the image's extent, the outline and the fitted circle drawn over it
+    tr = fw.data[0]
+    e = img.extent
+    np.testing.assert_allclose([tr.x0 - tr.dx / 2, tr.x0 + 63.5 * tr.dx], e[:2])
+    np.testing.assert_allclose([tr.y0 - tr.dy / 2, tr.y0 + 63.5 * tr.dy], e[2:])
+    np.testing.assert_allclose(fw.data[1].x, img.silhouette[:, 0])
+    np.testing.assert_allclose(fw.data[2].y, img.circle[:, 1])
+    assert list(fw.layout.xaxis.range) == list(e[:2])
+    # one small message per step (the PNG, not a JSON array of every pixel)
+    assert 0 < rec.bytes_sent < 40_000, rec.bytes_sent
+    # the field of view does not follow t_obs: the apparent size does (Terrell, Penrose)
+    r0 = ex.data["image"].circle_fit[1]
+    ex.controls["t_obs"].value = 20.0
+    assert ex.data["image"].fov_deg == img.fov_deg
+    far = [np.linalg.norm(rc.apparent_position(motion, [0, 0, 0], t)) for t in (1.5, 20.0)]
+    assert far[1] > 1.3 * far[0]                             # seen farther away ...
+    assert ex.data["image"].circle_fit[1] < 0.85 * r0        # ... and smaller on the sky
+
+
+def test_explore_camera_effects_texture_and_one_exposure():
+    from relcourse import render as rr
+
+    ex = widgets.explore_camera(resolution=10, image_size=48, speed=0.9, t_obs=5.0)
+    expo = rr.spectra.exposure_for([widgets.updates.camera_emission()])
+    seen = {}
+    for eff in ("geometry", "doppler", "all"):
+        ex.controls["effects"].value = eff
+        im = ex.data["image"].image
+        assert im.effects == eff and im.exposure == expo
+        seen[eff] = im.linear[im.hit].sum()
+        D = im.doppler[im.hit]
+    assert D.max() < 1                                        # receding: redshifted
+    assert seen["all"] < seen["geometry"]                     # dimmed by D^4 < 1
+    ex.controls["texture"].value = "solid"
+    solid = ex.data["image"].rgb[ex.data["image"].image.hit]
+    ex.controls["texture"].value = "checker"
+    checker = ex.data["image"].rgb[ex.data["image"].image.hit]
+    assert len(np.unique(solid.round(3), axis=0)) < len(np.unique(checker.round(3), axis=0))
+    with pytest.raises(ValueError, match="texture: must be one of"):
+        widgets.update_camera({"texture": "marble"})
+    with pytest.raises(ValueError, match="effects: must be one of"):
+        widgets.update_camera({"effects": "sparkle"})
+    with pytest.raises(ValueError, match="image_size"):
+        widgets.update_camera({"image_size": 8})
+
+
+def test_measure_camera_latency():
+    d = widgets.measure_camera_latency(size=32, repeats=2, details=True)
+    assert d["size"] == 32 and 0 < d["bytes_per_step"] < 20_000
+    assert d["step_s"] > 0 and d["compute_s"] > 0
+
+
 # --------------------------------------------------------------------------- Born-rigid
 def test_update_born_rigid_threshold_limit_and_eq42():
     alpha, v0, L = 0.5, 0.3, 1.0
@@ -141,12 +230,16 @@ def test_explorer_updates_one_figurewidget_in_place(factory):
     assert len(figs) == 1 and figs[0] is ex.figure
     fw = ex.figure
     n_traces = len(fw.data)
-    before = [np.asarray(t.x if t.x is not None else [], dtype=float).copy() for t in fw.data]
+    def xs(t):      # (an Image trace has no x: its picture is checked on its own)
+        x = getattr(t, "x", None)
+        return np.asarray(x if x is not None else [], dtype=float)
+
+    before = [xs(t).copy() for t in fw.data]
     s = ex.controls["t_obs"]
     s.value = min(s.max, s.value + 1.0)
     assert ex.figure is fw and len(fw.data) == n_traces
     assert ex.n_updates == 1
-    after = [np.asarray(t.x if t.x is not None else [], dtype=float) for t in fw.data]
+    after = [xs(t) for t in fw.data]
     changed = any(a.shape != b.shape or not np.array_equal(a, b, equal_nan=True)
                   for a, b in zip(before, after, strict=True))
     assert changed, "moving t_obs did not change the figure data"
@@ -292,8 +385,8 @@ def _independent_key_trace(kind):
         return i, int(np.count_nonzero(d["event"].visible))
     if kind == "doppler":
         return 0, len(widgets.update_doppler({})["geometry"]["vertices"])
-    if kind == "camera":
-        return 0, 3 * len(widgets.update_camera({})["image"].polygons)
+    if kind == "camera":                 # (trace 0 is the picture; 1 its outline)
+        return 1, len(widgets.update_camera({})["image"].silhouette)
     d = widgets.update_born_rigid({})
     return 0, len(d["t"])
 

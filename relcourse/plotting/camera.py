@@ -24,6 +24,8 @@ __all__ = [
     "camera_traces",
     "camera_view",
     "frame_extent",
+    "image_placement",
+    "image_source",
     "label_frame",
     "scene_bodies",
     "scene_cameras",
@@ -400,60 +402,77 @@ camera_velocity
     return f
 
 
-def _blocks(rgb, hit, max_side):
-    """Average k x k blocks so the longer side is at most ``max_side`` (plotly's load)."""
-    h, w = hit.shape
-    k = max(1, int(np.ceil(max(h, w) / max_side)))
-    if k == 1:
-        return rgb, hit, 1
-    H, W = h // k, w // k
-    r = rgb[:H * k, :W * k].reshape(H, k, W, k, 3).mean(axis=(1, 3))
-    m = hit[:H * k, :W * k].reshape(H, k, W, k).any(axis=(1, 3))
-    return r, m, k
+def image_source(rgb):
+    """A ``data:image/png;base64,...`` URI of an (H, W, 3) sRGB image in [0, 1], stored
+    bottom row first, as :func:`camera_traces` places it (PNG, fast compression)."""
+    import base64
+    import io
+
+    from PIL import Image
+
+    a = np.asarray(rgb)
+    if a.dtype != np.uint8:
+        a = np.round(np.clip(a, 0.0, 1.0) * 255).astype(np.uint8)
+    buf = io.BytesIO()
+    Image.fromarray(np.ascontiguousarray(a[::-1]), mode="RGB").save(buf, format="PNG",
+                                                                    compress_level=1)
+    return "data:image/png;base64," + base64.b64encode(buf.getvalue()).decode("ascii")
 
 
-def camera_traces(img, max_side=128):
-    """Plotly traces of a :class:`CameraImage`: four traces, always in this order.
+def image_placement(img):
+    """``(x0, dx, y0, dy)`` of a plotly ``Image`` trace that puts the picture of a
+    :class:`CameraImage` on its extent (pixel centres; the bottom row at ``y0``)."""
+    h, w = img.rgb.shape[:2]
+    x0, x1, y0, y1 = img.extent
+    dx, dy = (x1 - x0) / w, (y1 - y0) / h
+    return x0 + dx / 2, dx, y0 + dy / 2, dy
 
-    "image": the hit pixels as flat coloured quads of a ``Mesh3d`` (on a pixel grid of at
-    most ``max_side`` pixels a side: larger images are block-averaged), then "edges"
-    (empty, kept for the trace order), "silhouette" and "fitted circle" as lines above it.
+
+def _lines(arr):
+    a = np.zeros((0, 2)) if arr is None else np.asarray(arr, dtype=float)
+    return a[:, 0], a[:, 1]
+
+
+def camera_traces(img):
+    """Plotly traces of a :class:`CameraImage`, always these four, in this order.
+
+    "image": the ray-traced picture, a ``go.Image`` whose ``source`` is a PNG (a few kB
+    per update, where the same pixels as numbers would be a JSON array of ~1 MB at
+    256 x 256); "silhouette" and "fitted circle" as lines over it (empty when not
+    computed); "view axis", a cross at (0, 0).
+
+    Examples
+    --------
+    >>> import relcourse as rc
+    >>> from relcourse import shapes
+    >>> from relcourse.plotting.camera import camera_image, camera_traces
+    >>> img = camera_image(shapes.cube(center=(0, 4, 0)), rc.Inertial([0.5, 0, 0]), 0.0,
+    ...                    size=(16, 16))
+    >>> [t.name for t in camera_traces(img)]
+    ['image', 'silhouette', 'fitted circle', 'view axis']
     """
     import plotly.graph_objects as go
 
-    from ._colour import rgb_strings
-
-    rgb, hit, k = _blocks(np.asarray(img.rgb), np.asarray(img.image.hit), max_side)
-    H, W = hit.shape
-    x0, x1, y0, y1 = img.extent
-    w_full = img.rgb.shape[1]
-    h_full = img.rgb.shape[0]
-    xs = x0 + (x1 - x0) * np.arange(W + 1) * k / w_full
-    ys = y1 - (y1 - y0) * np.arange(H + 1) * k / h_full
-    gx, gy = np.meshgrid(xs, ys)
-    ii, jj = np.nonzero(hit)
-    v00 = ii * (W + 1) + jj
-    v01, v10, v11 = v00 + 1, v00 + W + 1, v00 + W + 2
-    col = rgb_strings(np.clip(rgb[ii, jj], 0, 1)) if len(ii) else []
-    traces = [go.Mesh3d(
-        x=gx.ravel(), y=gy.ravel(), z=np.zeros(gx.size),
-        i=np.concatenate([v00, v01]), j=np.concatenate([v01, v11]),
-        k=np.concatenate([v10, v10]), facecolor=list(col) * 2, flatshading=True,
-        name="image", hoverinfo="skip", showlegend=False,
-        lighting={"ambient": 1.0, "diffuse": 0.0, "specular": 0.0, "fresnel": 0.0})]
-    traces.append(go.Scatter3d(x=[], y=[], z=[], mode="lines", name="edges",
-                               showlegend=False))
-    for arr, name, colr, dash in [(img.silhouette, "silhouette", COLORS["silhouette"], "solid"),
-                                  (img.circle, "fitted circle", COLORS["circle"], "dash")]:
-        a = np.zeros((0, 2)) if arr is None else arr
-        traces.append(go.Scatter3d(x=a[:, 0], y=a[:, 1], z=np.full(len(a), 0.01),
-                                   mode="lines", name=name,
-                                   line={"color": colr, "width": 4, "dash": dash}))
-    return traces
+    x0, dx, y0, dy = image_placement(img)
+    sx, sy = _lines(img.silhouette)
+    cx, cy = _lines(img.circle)
+    return [
+        go.Image(source=image_source(img.rgb), x0=x0, dx=dx, y0=y0, dy=dy, name="image",
+                 hoverinfo="skip", zsmooth="fast"),     # drawn smoothly when enlarged
+        go.Scatter(x=sx, y=sy, mode="lines", name="silhouette", hoverinfo="skip",
+                   line={"color": COLORS["silhouette"], "width": 2}),
+        go.Scatter(x=cx, y=cy, mode="lines", name="fitted circle", hoverinfo="skip",
+                   line={"color": COLORS["circle"], "width": 2, "dash": "dash"}),
+        go.Scatter(x=[0.0], y=[0.0], mode="markers", name="view axis", hoverinfo="skip",
+                   showlegend=False,
+                   marker={"symbol": "cross-thin", "size": 12, "line": {"color": "white",
+                                                                        "width": 1.5}}),
+    ]
 
 
 def camera_layout(img, title):
-    """Layout for :func:`camera_traces`: an orthographic top view, equal axes.
+    """Layout for :func:`camera_traces`: a 2D view of the image's extent, equal scales,
+    axes in degrees.
 
     Examples
     --------
@@ -462,23 +481,21 @@ def camera_layout(img, title):
     >>> from relcourse.plotting.camera import camera_image, camera_layout
     >>> img = camera_image(shapes.cube(center=(0, 4, 0)), rc.Inertial([0.5, 0, 0]), 0.0,
     ...                    size=(16, 16))
-    >>> camera_layout(img, "t")["scene"]["camera"]["projection"]
-    {'type': 'orthographic'}
+    >>> lay = camera_layout(img, "t")
+    >>> lay["xaxis"]["range"] == list(img.extent[:2]), lay["yaxis"]["scaleanchor"]
+    (True, 'x')
     """
     x0, x1, y0, y1 = img.extent
     return {
-        "title": title,
-        "scene": {
-            "xaxis": {"range": [x0, x1], "title": img.xlabel, "color": "#dddddd"},
-            "yaxis": {"range": [y0, y1], "title": img.ylabel, "color": "#dddddd"},
-            "zaxis": {"range": [-0.1, 0.1], "visible": False},
-            "aspectmode": "manual",
-            "aspectratio": {"x": 1, "y": (y1 - y0) / (x1 - x0), "z": 0.05},
-            "camera": {"eye": {"x": 0, "y": 0, "z": 1.2}, "up": {"x": 0, "y": 1, "z": 0},
-                       "projection": {"type": "orthographic"}},
-            "bgcolor": _SKY, "dragmode": "pan",
-        },
-        "margin": {"l": 0, "r": 0, "t": 40, "b": 0},
+        "title": {"text": title},
+        "xaxis": {"range": [x0, x1], "title": {"text": img.xlabel}, "autorange": False,
+                  "showgrid": False, "zeroline": False, "constrain": "domain"},
+        "yaxis": {"range": [y0, y1], "title": {"text": img.ylabel}, "autorange": False,
+                  "showgrid": False, "zeroline": False, "scaleanchor": "x", "scaleratio": 1,
+                  "constrain": "domain"},
+        "plot_bgcolor": _SKY,
+        "margin": {"l": 60, "r": 10, "t": 50, "b": 50},
+        "legend": {"orientation": "h", "y": -0.15},
     }
 
 

@@ -25,6 +25,7 @@ __all__ = [
     "explore_lightcone",
     "explore_shape",
     "inertial_motion",
+    "measure_camera_latency",
     "measure_step_latency",
     "update_born_rigid",
     "update_camera",
@@ -42,7 +43,7 @@ from .explore import (
     explore_lightcone,
     explore_shape,
 )
-from .latency import measure_step_latency
+from .latency import measure_camera_latency, measure_step_latency
 from .updates import (
     BORN_RIGID_DEFAULTS,
     CAMERA_DEFAULTS,

@@ -50,6 +50,7 @@ _TIPS = {
     "offset x (light-s)": "the body's reference point at lab time t = 0",
     "offset y (light-s)": "the body's reference point at lab time t = 0",
     "offset z (light-s)": "the body's reference point at lab time t = 0",
+    "distance (light-s)": "the body's reference point is at (0, distance, 0) at lab time 0",
     "α (1/s)": "proper acceleration of the reference point (c = 1)",
     "v0 (c)": "velocity of the reference point along x at lab time t = 0",
     "length (light-s)": "proper length of the rod; at most 2/α (rigid limit)",
@@ -582,32 +583,44 @@ def explore_doppler(**params):
 
 
 # --------------------------------------------------------------------------- camera
+_TEXTURE_LABELS = (("globe (sphere) / checker", "auto"), ("checkerboard", "checker"),
+                   ("latitude-longitude grid", "latlong"), ("plain grey", "solid"))
+_EFFECT_LABELS = (("light delay + aberration", "geometry"), ("+ Doppler colour", "doppler"),
+                  ("+ Doppler colour + searchlight", "all"))
+
+
 def _camera_figure(data):
     from ..plotting.camera import camera_layout, camera_traces
 
     img = data["image"]
     fig = go.Figure(camera_traces(img))
     fig.update_layout(camera_layout(img, data["title"]))
-    fig.update_layout(height=600, uirevision="keep", showlegend=True,
-                      legend={"orientation": "h", "y": 0.0})
+    fig.update_layout(height=600, uirevision="keep", showlegend=True)
     return fig
 
 
 def _apply_camera(fw, data):
-    from ..plotting.camera import camera_layout, camera_traces
+    """One slider step: the new picture (a PNG), the outline lines, the axes, the title."""
+    from ..plotting.camera import _lines, image_placement, image_source
 
     img = data["image"]
-    _sync_traces(fw, go.Figure(camera_traces(img)))
-    lay = camera_layout(img, data["title"])
-    fw.layout.scene.xaxis.range = lay["scene"]["xaxis"]["range"]
-    fw.layout.scene.yaxis.range = lay["scene"]["yaxis"]["range"]
-    fw.layout.scene.xaxis.title.text = img.xlabel
-    fw.layout.scene.yaxis.title.text = img.ylabel
+    x0, dx, y0, dy = image_placement(img)
+    pic, sil, circ = fw.data[0], fw.data[1], fw.data[2]
+    pic.source = image_source(img.rgb)
+    pic.x0, pic.dx, pic.y0, pic.dy = x0, dx, y0, dy
+    sil.x, sil.y = _lines(img.silhouette)
+    circ.x, circ.y = _lines(img.circle)
+    e = img.extent
+    fw.layout.xaxis.range = [e[0], e[1]]
+    fw.layout.yaxis.range = [e[2], e[3]]
+    fw.layout.xaxis.title.text = img.xlabel
+    fw.layout.yaxis.title.text = img.ylabel
     fw.layout.title.text = data["title"]
 
 
 def explore_camera(**params):
-    """Explore what a camera at the origin records: Terrell-Penrose rotation, the circle.
+    r"""Explore what a camera at the origin records, ray traced exactly: the Terrell-Penrose
+    rotation of a textured body, its circular outline, its Doppler colours.
 
     Parameters
     ----------
@@ -617,49 +630,64 @@ def explore_camera(**params):
     Returns
     -------
     Explorer
-        Controls: body, size (light-s), speed |β| (c), direction (deg), offset y
-        (light-s), t_obs (s), projection (angular / pinhole); toggles Doppler colour,
-        searchlight, silhouette + fitted circle.
+        Controls: body, size (light-s), speed |β| (c), direction of motion (deg),
+        distance (light-s), t_obs (s), surface (texture), effects (light delay +
+        aberration / + Doppler colour / + searchlight), projection (angular / pinhole);
+        toggle: silhouette + fitted circle. The figure is the image (a plotly ``Image``
+        trace), the outline and its fitted circle, axes in degrees.
 
     Notes
     -----
-    The paper's figs. 8, 8_new and its camera figure
-    (:func:`relcourse.plotting.camera_image`).
+    The paper's figs. 8, 8_new and its camera figure, and Terrell's rotation
+    (:func:`relcourse.widgets.update_camera`, :func:`relcourse.render.render`). One slider
+    step renders a 256 x 256 image and sends it as a PNG of a few kB; the exposure is
+    fixed when the explorer is made (white at rest is shown white), so the brightness of
+    the searchlight effect can be compared between steps.
 
     Examples
     --------
     >>> from relcourse import widgets
-    >>> ex = widgets.explore_camera(resolution=8)
+    >>> ex = widgets.explore_camera(resolution=8, image_size=32)
     >>> ex.controls["speed"].value = 0.95
     >>> bool(ex.data["image"].circle_fit[2] < 1e-9)        # still a circle (Penrose)
     True
+    >>> ex.figure.data[0].type, ex.figure.data[0].source[:22]
+    ('image', 'data:image/png;base64,')
     """
+    from .. import render as rr
+
     p = U.merge_params(U.CAMERA_DEFAULTS, params)
+    if p["exposure"] is None:               # one exposure for every slider position
+        p["exposure"] = rr.spectra.exposure_for([U.camera_emission()])
 
     def update(q):
         return U.update_camera(q)
 
-    data = update(p)
+    data = update(p)                          # also builds (and caches) the body's BVH
     ui = _Controls()
     c = {
         "shape": ui.dropdown("body", ("sphere", "cube", "icosahedron", "torus", "cone"),
-                           p["shape"]),
+                             p["shape"]),
         "size": ui.slider("size (light-s)", p["size"], 0.1, 3.0, 0.05),
+        # (each step ray-traces a new image: sliders update on release or a key press)
         "speed": ui.slider("speed |β| (c)", p["speed"], 0.0, 0.99, 0.01, continuous=False),
         "azimuth": ui.slider("direction (deg)", p["azimuth"], -180, 180, 1, ".0f",
-                           continuous=False),
-        "offset_y": ui.slider("offset y (light-s)", p["offset_y"], 1.5, 20, 0.1, ".1f",
-                            continuous=False),
+                             continuous=False),
+        "offset_y": ui.slider("distance (light-s)", p["offset_y"], 1.5, 20, 0.1, ".1f",
+                              continuous=False),
         "t_obs": ui.slider("t_obs (s)", p["t_obs"], -20, 20, 0.1, ".1f", continuous=False),
+        "texture": ui.dropdown("surface", _TEXTURE_LABELS, p["texture"]),
+        "effects": ui.dropdown("effects", _EFFECT_LABELS, p["effects"]),
         "projection": ui.dropdown("projection", ("angular", "pinhole"), p["projection"]),
-        "doppler": ui.check("Doppler colour", p["doppler"]),
-        "searchlight": ui.check("searchlight brightness", p["searchlight"]),
         "silhouette": ui.check("silhouette + fitted circle", p["silhouette"]),
     }
     fixed = {k: p[k] for k in ("resolution", "elevation", "offset_x", "offset_z",
-                               "lambda_source")}
-    return _finish("camera", "What the camera sees", c, _camera_figure(data), update,
-                   _apply_camera, fixed=fixed)
+                               "image_size", "exposure")}
+    ex = _finish("camera", "What the camera sees", c, _camera_figure(data), update,
+                 _apply_camera, fixed=fixed)
+    if isinstance(ex, Explorer):
+        ex.data = data
+    return ex
 
 
 # --------------------------------------------------------------------------- Born-rigid

@@ -1,4 +1,5 @@
-"""Latency of one slider step of :func:`relcourse.widgets.explore_shape`, without a browser.
+"""Latency of one slider step of :func:`relcourse.widgets.explore_shape` and
+:func:`relcourse.widgets.explore_camera`, without a browser.
 
 A step is what happens in the kernel when the ``t_obs`` slider moves: the pure update
 (:func:`relcourse.widgets.update_shape`, i.e. :func:`relcourse.apparent` of every vertex)
@@ -9,7 +10,7 @@ JSON-encodes each message as jupyter_client's session would, so the figure inclu
 cost of building the bytes sent to the browser (not the network or the browser's drawing).
 """
 
-__all__ = ["measure_step_latency"]
+__all__ = ["measure_camera_latency", "measure_step_latency"]
 
 import json
 import time
@@ -117,3 +118,74 @@ def measure_step_latency(n=64, repeats=20, details=False):
         "n_vertices": int(mesh.n_vertices),
         "n_faces": int(mesh.n_faces),
     }
+
+
+def measure_camera_latency(size=256, repeats=10, details=False):
+    r"""Seconds per ``t_obs`` slider step of ``explore_camera`` at ``size`` x ``size`` pixels.
+
+    A step ray-traces the default body (a 24 x 24 sphere with a globe's texture moving at
+    0.8c, its silhouette and fitted circle; :func:`relcourse.widgets.update_camera`), puts
+    the new picture on the ``FigureWidget`` as a PNG and serialises the message as to a
+    listening browser.
+
+    Parameters
+    ----------
+    size : int
+        Image side in pixels (the goal is for 256).
+    repeats : int
+        Number of slider steps (the median is reported).
+    details : bool
+        Return a dict with the median step, its compute part (``update_camera``), its
+        widget part (PNG, plotly, the message) and the bytes per step.
+
+    Returns
+    -------
+    float or dict
+        Median seconds per step (goal: <= 0.150 for 256 x 256).
+
+    Examples
+    --------
+    >>> from relcourse.widgets import measure_camera_latency
+    >>> measure_camera_latency(size=32, repeats=2) < 5.0
+    True
+    """
+    from ..plotting.renderers import book_mode
+    from . import updates as U
+    from ._figure import record_messages
+    from .explore import Explorer, explore_camera
+
+    size, repeats = int(size), int(repeats)
+    if not 16 <= size <= 1024 or repeats < 1:
+        raise ValueError(f"size: must be from 16 to 1024 and repeats >= 1; got size={size}, "
+                         f"repeats={repeats}")
+    if book_mode():
+        raise RuntimeError("measure_camera_latency: unset RELCOURSE_BOOK (static book mode)")
+    ex = explore_camera(image_size=size, t_obs=-2.0)
+    assert isinstance(ex, Explorer)
+    comm = _recording_comm()
+    record_messages(ex.figure, comm)
+    values = np.linspace(-2.0, 2.0, repeats + 1)[1:]
+    steps, compute, update = [], [], []
+    for v in values:
+        t0 = time.perf_counter()
+        ex.controls["t_obs"].value = float(v)          # observer -> update_camera -> figure
+        steps.append(time.perf_counter() - t0)
+    sent = comm.bytes_sent
+    if ex.n_updates < repeats:
+        raise RuntimeError("measure_camera_latency: the slider did not trigger the updates")
+    params = ex.params()
+    for v in values:
+        params["t_obs"] = float(v)
+        t0 = time.perf_counter()
+        data = U.update_camera(params)
+        compute.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        with ex.figure.batch_update():
+            ex._apply(ex.figure, data)
+        update.append(time.perf_counter() - t0)
+    med = float(np.median(steps))
+    if not details:
+        return med
+    return {"step_s": med, "compute_s": float(np.median(compute)),
+            "widget_update_s": float(np.median(update)), "bytes_per_step": sent / repeats,
+            "size": size}

@@ -14,11 +14,15 @@ position is testable directly.
 __all__ = [
     "BORN_RIGID_DEFAULTS",
     "CAMERA_DEFAULTS",
+    "CAMERA_EFFECTS",
+    "CAMERA_TEXTURES",
     "DOPPLER_DEFAULTS",
     "LIGHTCONE_DEFAULTS",
     "SHAPES",
     "SHAPE_DEFAULTS",
     "body_mesh",
+    "camera_emission",
+    "camera_fov",
     "inertial_motion",
     "merge_params",
     "update_born_rigid",
@@ -62,9 +66,23 @@ DOPPLER_DEFAULTS = {
 CAMERA_DEFAULTS = {
     "shape": "sphere", "size": 1.0, "resolution": 24, "speed": 0.8, "azimuth": 0.0,
     "elevation": 0.0, "offset_x": 0.0, "offset_y": 5.0, "offset_z": 0.0, "t_obs": 0.0,
-    "projection": "angular", "doppler": False, "searchlight": False, "silhouette": True,
-    "lambda_source": 580.0,
+    "projection": "angular", "texture": "auto", "effects": "geometry", "silhouette": True,
+    "image_size": 256, "exposure": None,
 }
+#: Surface patterns of the camera explorer ("auto": a globe for a sphere, else a checker).
+CAMERA_TEXTURES = ("auto", "checker", "latlong", "solid")
+#: Effects of the camera explorer (:func:`relcourse.render.render`).
+CAMERA_EFFECTS = ("geometry", "doppler", "all")
+# The camera explorer's bodies are lit by D65 in their rest frame from the observer's side
+# (-y) and above, so that their faces read at a glance.
+_CAMERA_LIGHT = {"light": (-0.35, -1.0, 0.55), "ambient": 0.45}
+
+
+def camera_emission():
+    """The camera explorer's emission: a D65-lit surface (:class:`relcourse.render.Reflectance`)."""
+    from .. import render as rr
+
+    return rr.Reflectance(**_CAMERA_LIGHT)
 
 BORN_RIGID_DEFAULTS = {
     "alpha": 0.5, "v0": 0.0, "length": 2.0, "offset_y": 0.0, "t_obs": 1.0,
@@ -384,21 +402,58 @@ def update_doppler(params=None):
     }
 
 
+def camera_fov(shape, size, distance):
+    r"""The camera explorer's field of view (degrees): 1.5 times the angular diameter
+    :math:`2\arcsin(r/d)` of a body of bounding radius :math:`r` at its distance :math:`d`
+    at lab time 0, the largest it can look (at most 150 deg). It changes with the size and
+    distance sliders only, so moving ``t_obs`` shows the body grow and shrink on a fixed
+    scale.
+
+    Examples
+    --------
+    >>> from relcourse.widgets.updates import camera_fov
+    >>> round(camera_fov("sphere", 1.0, 5.0), 2)               # 3 arcsin(1/5)
+    34.61
+    """
+    r = {"sphere": 1.0, "cube": np.sqrt(3) / 2, "icosahedron": 0.96, "torus": 1.35,
+         "cone": np.sqrt(2)}.get(shape, 1.0) * float(size)
+    d = float(distance)
+    if not d > r:
+        return 150.0
+    return float(np.clip(3.0 * np.degrees(np.arcsin(r / d)), 1.0, 150.0))
+
+
 def update_camera(params=None):
-    """Camera-image data (:func:`relcourse.plotting.camera_image`) at one slider position.
+    r"""The ray-traced camera image (:func:`relcourse.plotting.camera_image`) at one slider
+    position.
+
+    Every pixel is exact (:func:`relcourse.render.render`): the light-travel delay, the
+    aberration and, with ``effects``, the Doppler colour :math:`D^5 L'_\lambda(\lambda D)`
+    and the searchlight brightness. The camera at the origin looks at the body (the fitted
+    circle's axis with ``silhouette``, else the visible body's mean direction) with the
+    field of view :func:`camera_fov`, on an ``image_size`` x ``image_size`` image.
+
+    Parameters
+    ----------
+    params : dict, optional
+        Keys of :data:`CAMERA_DEFAULTS`: ``texture`` one of :data:`CAMERA_TEXTURES`,
+        ``effects`` one of :data:`CAMERA_EFFECTS`, ``exposure`` a float (one for every
+        slider position) or None.
 
     Returns
     -------
     dict
         ``image`` (:class:`~relcourse.plotting.camera.CameraImage`), ``motion``, ``mesh``,
-        ``title``, ``status`` (the fitted circle's radius and roundness).
+        ``title``, ``status`` (the Doppler range and the fitted circle).
 
     Examples
     --------
     >>> from relcourse.widgets import update_camera
-    >>> d = update_camera({"resolution": 8})
+    >>> d = update_camera({"resolution": 8, "image_size": 32})
     >>> d["image"].circle_fit[2] < 1e-9               # Penrose: the outline is a circle
     True
+    >>> d["image"].rgb.shape
+    (32, 32, 3)
     """
     from ..plotting.camera import camera_image
 
@@ -406,17 +461,35 @@ def update_camera(params=None):
     body = body_mesh(p["shape"], p["size"], p["resolution"])
     if not body.n_faces:
         raise ValueError(f"shape: the camera view needs a surface; got {p['shape']!r}")
+    if p["texture"] not in CAMERA_TEXTURES:
+        raise ValueError(f"texture: must be one of {CAMERA_TEXTURES}; got {p['texture']!r}")
+    if p["effects"] not in CAMERA_EFFECTS:
+        raise ValueError(f"effects: must be one of {CAMERA_EFFECTS}; got {p['effects']!r}")
+    n = int(p["image_size"])
+    if n != p["image_size"] or not 16 <= n <= 1024:
+        raise ValueError(f"image_size: must be an integer from 16 to 1024; got "
+                         f"{p['image_size']!r}")
     motion = inertial_motion(p)
     t = _finite("t_obs", p["t_obs"])
-    img = camera_image(body, motion, t, projection=p["projection"], doppler=bool(p["doppler"]),
-                       searchlight=bool(p["searchlight"]), silhouette=bool(p["silhouette"]),
-                       lambda_source=_positive("lambda_source", p["lambda_source"]))
-    status = ""
+    distance = float(np.linalg.norm(motion.a)) or 1.0
+    img = camera_image(body, motion, t, projection=p["projection"],
+                       silhouette=bool(p["silhouette"]),
+                       texture=None if p["texture"] == "auto" else p["texture"],
+                       effects=p["effects"], size=(n, n), exposure=p["exposure"],
+                       emission=camera_emission(),
+                       fov_deg=camera_fov(p["shape"], p["size"], distance))
+    parts = []
+    h = img.image.hit
+    if h.any():
+        D = img.image.doppler[h]
+        parts.append(f"Doppler factor D from {D.min():.3g} to {D.max():.3g}")
     if img.circle_fit is not None:
-        status = (f"fitted circle: angular radius {np.degrees(img.circle_fit[1]):.4g} deg, "
-                  f"largest deviation {np.degrees(img.circle_fit[2]):.2e} deg")
-    return {"image": img, "motion": motion, "mesh": body, "status": status,
-            "title": f"Camera at the origin, t_obs = {t:.3g} s, {p['projection']} projection"}
+        parts.append(f"fitted circle: angular radius {np.degrees(img.circle_fit[1]):.4g} deg, "
+                     f"largest deviation {np.degrees(img.circle_fit[2]):.2e} deg")
+    what = {"geometry": "light delay + aberration", "doppler": "+ Doppler colour",
+            "all": "+ Doppler colour + searchlight"}[p["effects"]]
+    return {"image": img, "motion": motion, "mesh": body, "status": "; ".join(parts),
+            "title": f"Camera at the origin, t_obs = {t:.3g} s ({what})"}
 
 
 def update_born_rigid(params=None):
