@@ -14,7 +14,10 @@ Scenes:
   one so that both see the same background load;
 - memory at 1024 x 1024 (tracemalloc peak of one render, including the image result);
 - the peer: the per-pixel Python ray tracer of ``benchmarks/peer_raytracer.py`` (checkered
-  cube at 0.9c) against relcourse.render on the same image.
+  cube at 0.9c) against relcourse.render on the same image;
+- one ``t_obs`` slider step of ``relcourse.widgets.explore_camera`` at 256 x 256 (ray trace,
+  PNG, FigureWidget update and its message serialised as to a browser, the median of
+  :func:`relcourse.widgets.measure_camera_latency`).
 """
 
 import argparse
@@ -159,6 +162,17 @@ def main(argv=None):
           f"{psize[1]}): {t_peer:.2f} s (CPU {c_peer:.2f} s); relcourse.render "
           f"{t_rr * 1e3:.1f} ms (CPU {c_rr * 1e3:.1f} ms): {t_peer / t_rr:.0f} x faster by the "
           f"clock, {c_peer / c_rr:.0f} x by CPU time; goal >= 300 x")
+
+    from relcourse import widgets
+
+    side = 48 if q else 256
+    lat = widgets.measure_camera_latency(size=side, repeats=reps if q else 10, details=True)
+    res["explore_camera_step_s"] = lat["step_s"]
+    res["explore_camera_bytes_per_step"] = lat["bytes_per_step"]
+    print(f"explore_camera: one t_obs slider step at {side} x {side} (ray trace, PNG, "
+          f"FigureWidget update, message): {lat['step_s'] * 1e3:.0f} ms (median; compute "
+          f"{lat['compute_s'] * 1e3:.0f} ms), {lat['bytes_per_step'] / 1024:.0f} kB per step; "
+          "goal <= 150 ms")
     print(f"load average {load():.2f} at the end")
     if args.json:
         pathlib.Path(args.json).write_text(json.dumps(res, indent=2))

@@ -12,7 +12,7 @@ def test_render_benchmark_runs_quick(capsys):
     spec.loader.exec_module(bench)
     res = bench.main(["--quick"])
     expected = {"inertial_512_s", "inertial_256_s", "born_rigid_ratio_to_inertial",
-                "memory_1024_mb", "speedup_over_peer"}
+                "memory_1024_mb", "speedup_over_peer", "explore_camera_step_s"}
     assert expected <= set(res)
     assert all(v > 0 for v in res.values())
     assert res["speedup_over_peer"] > 5          # even tiny and loaded: far ahead

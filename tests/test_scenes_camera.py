@@ -233,3 +233,24 @@ def test_rocket_light_left_on_the_light_cone():
     xe = im.x_em[h]
     assert np.allclose(np.linalg.norm(xe, axis=1), 0.0 - im.t_em[h], rtol=1e-9)
     assert np.allclose(rc.apparent_position(s.motion, im.xp[h], 0.0), xe, atol=1e-9)
+
+
+# ---------------------------------------------------------- every preset, or one line why
+@pytest.mark.parametrize("name", scenes.names())
+def test_every_preset_renders_or_says_why(name):
+    s = scenes.get(name)
+    try:
+        frames = list(camera_frames(s, s.t_obs[:2], size=(24, 16)))
+    except ValueError as err:                  # RelativityError included
+        msg = str(err)
+        assert "\n" not in msg and len(msg) < 400
+        has_faces = all(len(b.mesh().faces) for b in s.all_bodies())
+        renderable = isinstance(s.motion, rc.Inertial | rc.BornRigid)
+        valid = s.extra.get("valid", True)
+        # only these reasons: no surface, a motion the renderer does not draw, a body
+        # beyond its rigid limit, or nothing visible at any of the times
+        assert (not has_faces and "has none" in msg) or (not renderable and "not " in msg) \
+            or (not valid and "1 + alpha" in msg) or "nothing is seen" in msg, msg
+        return
+    assert len(frames) == min(2, len(s.t_obs))
+    assert all(im.rgb.shape == (16, 24, 3) and np.isfinite(im.rgb).all() for im in frames)
