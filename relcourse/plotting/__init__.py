@@ -13,6 +13,7 @@ __all__ = [
     "lightcone_diagram",
     "minkowski_diagram",
     "notebook_setup",
+    "panel_grid",
     "render_frames",
     "snapshot_drawer",
     "snapshots",
@@ -20,6 +21,7 @@ __all__ = [
     "wavelength_curve",
 ]
 
+from ._style import panel_grid
 from .animation import animate, iter_frames, render_frames, snapshot_drawer
 from .camera import camera_image, camera_view
 from .curves import apparent_length_curve, apparent_speed_curve, wavelength_curve
