@@ -13,17 +13,26 @@ axis, :math:`(x, y) = \psi(\cos\chi, \sin\chi)`; for the pinhole camera the imag
 coordinates :math:`(X/Z, Y/Z)` in units of 1/57.3, i.e. degrees near the centre.
 """
 
-__all__ = ["CameraImage", "camera_image", "camera_layout", "camera_traces", "camera_view"]
+__all__ = [
+    "COLOURS",
+    "CameraImage",
+    "camera_image",
+    "camera_layout",
+    "camera_traces",
+    "camera_view",
+]
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from ..errors import as_vector3, check_finite
 from ._common import as_body, new_axes, new_figure
-from ._style import COLORS
+from ._style import COLORS, fmt_num, fmt_time
 
 _PROJECTIONS = ("angular", "pinhole")
+#: How :func:`camera_view` shows the received light.
+COLOURS = ("physical", "false")
 _SKY = "#101014"
 
 
@@ -302,18 +311,139 @@ def camera_image(mesh, motion, t_obs, *, projection="angular", direction=None, u
         ylabel=ylabel, effects=image.effects, t_obs=t)
 
 
+_WHAT = {"geometry": "light delay + aberration", "doppler": "+ Doppler colour",
+         "all": "+ Doppler colour + searchlight", "geometry+searchlight": "+ searchlight"}
+
+
 def _title(img):
-    what = {"geometry": "light delay + aberration", "doppler": "+ Doppler colour",
-            "all": "+ Doppler colour + searchlight",
-            "geometry+searchlight": "+ searchlight"}[img.effects]
-    return f"Camera at the origin, t_obs = {img.t_obs:g} s ({img.projection}, {what})"
+    return f"Camera, {fmt_time(img.t_obs)} ({_WHAT[img.effects]})"
+
+
+def _colour_scale(img, colour, doppler, emission, lambda_source):
+    """What the image's colours mean: a dict with ``kind`` ("false", "wavelength", "note",
+    "none"), the false-colour ``rgb`` (or None: draw ``img.rgb``) and the scale's data."""
+    from ..optics import VISIBLE_NM
+    from ._colour import doppler_false_rgb
+
+    hit = np.asarray(img.image.hit, dtype=bool)
+    d = np.asarray(img.image.doppler, dtype=float)[hit]
+    d = d[np.isfinite(d) & (d > 0)]
+    if colour == "false":
+        rgb_hit, lim = doppler_false_rgb(np.asarray(img.image.doppler, dtype=float)[hit])
+        rgb = np.array(img.rgb, dtype=float, copy=True)
+        rgb[hit] = rgb_hit
+        return {"kind": "false", "rgb": rgb, "limits": lim,
+                "range": (float(d.min()), float(d.max())) if d.size else None}
+    if "doppler" not in img.effects and img.effects != "all":
+        return {"kind": "none", "rgb": None}
+    lam_s = None
+    if emission is None and doppler:
+        lam_s = float(lambda_source)
+    elif emission is not None and hasattr(emission, "wavelength_nm"):
+        lam_s = float(emission.wavelength_nm)
+    rng = (float(d.min()), float(d.max())) if d.size else None
+    if lam_s is None:
+        return {"kind": "note", "rgb": None, "range": rng}
+    lam = (lam_s / rng[1], lam_s / rng[0]) if rng else None
+    dark = bool(lam and (lam[0] < VISIBLE_NM[0] or lam[1] > VISIBLE_NM[1]))
+    return {"kind": "wavelength", "rgb": None, "range": rng, "lambda_source": lam_s,
+            "wavelengths": lam, "band": VISIBLE_NM, "dark": dark}
+
+
+#: Colour bar range of received wavelength (nm): the visible band and some UV / IR.
+_BAR_NM = (300.0, 860.0)
+
+
+def _mpl_colorbar(fig, ax, scale):
+    """The colour bar (or note) of a camera image: D in false colour, or wavelength (nm)."""
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.colors import LogNorm, Normalize
+
+    from ._colour import doppler_ticks, wavelength_cmap
+    from ._style import DOPPLER_CMAP, VISIBLE_NOTE
+
+    if scale["kind"] == "note":
+        lo, hi = scale["range"] if scale["range"] else (float("nan"),) * 2
+        ax.text(0.5, -0.02, f"colour: the received spectrum, Doppler factor D = "
+                f"{fmt_num(lo)} to {fmt_num(hi)}; {VISIBLE_NOTE}", transform=ax.transAxes,
+                ha="center", va="top", fontsize="x-small", wrap=True)
+        return None
+    if scale["kind"] == "false":
+        lo, hi = scale["limits"]
+        sm = ScalarMappable(norm=LogNorm(vmin=lo, vmax=hi), cmap=DOPPLER_CMAP)
+        cb = fig.colorbar(sm, cax=_cax(ax))
+        ticks = doppler_ticks(lo, hi)
+        cb.set_ticks(ticks, labels=[fmt_num(t) for t in ticks])
+        cb.minorticks_off()
+        cb.set_label("Doppler factor D (false colour, log scale)\n"
+                     "blue: D > 1 (blue-shifted), red: D < 1 (red-shifted)", fontsize="small")
+    else:
+        lo, hi = _BAR_NM
+        sm = ScalarMappable(norm=Normalize(vmin=lo, vmax=hi), cmap=wavelength_cmap(lo, hi))
+        cb = fig.colorbar(sm, cax=_cax(ax))
+        cb.set_ticks([300, 380, 500, 600, 700, 780, 860])
+        cb.set_label(f"received wavelength (nm), source {fmt_num(scale['lambda_source'])} nm"
+                     f"\n{VISIBLE_NOTE}", fontsize="small")
+        if scale["wavelengths"] is not None:
+            w0, w1 = scale["wavelengths"]
+            # the range of wavelengths this image receives, as a bracket left of the bar
+            a, b = float(np.clip(w0, lo, hi)), float(np.clip(w1, lo, hi))
+            if b - a < 8.0:                # a narrow (or off-scale) range: still visible
+                a, b = (a, a + 8.0) if a < hi - 8.0 else (b - 8.0, b)
+            cb.ax.plot([-0.35, -0.35], [a, b], color="black", lw=3, clip_on=False,
+                       solid_capstyle="butt")
+            cb.ax.plot([-0.35, -0.1, None, -0.35, -0.1], [a, a, None, b, b], color="black",
+                       lw=1, clip_on=False)
+            cb.ax.set_title(f"in this image:\n{fmt_num(w0)}-{fmt_num(w1)} nm",
+                            fontsize="x-small")
+    return cb
+
+
+def _cax(ax):
+    """Axes for a colour bar right of ``ax``'s data box (as tall as the image)."""
+    return ax.inset_axes([1.1, 0.0, 0.05, 1.0])
+
+
+def _plotly_colorbar(scale):
+    """An invisible plotly trace carrying the colour bar of a camera image."""
+    import plotly.graph_objects as go
+
+    from ._colour import doppler_plotly_colorscale, doppler_ticks, wavelength_colorscale
+    from ._style import VISIBLE_NOTE
+
+    if scale["kind"] == "false":
+        lo, hi = scale["limits"]
+        ticks = doppler_ticks(lo, hi)
+        marker = {"color": [0.0], "cmin": float(np.log10(lo)), "cmax": float(np.log10(hi)),
+                  "colorscale": doppler_plotly_colorscale(),
+                  "colorbar": {"title": {"text": "Doppler factor D<br>(false colour, log)"},
+                               "tickvals": np.log10(ticks).tolist(),
+                               "ticktext": [fmt_num(t) for t in ticks]}}
+        name = "Doppler factor scale"
+    elif scale["kind"] == "wavelength":
+        lo, hi = _BAR_NM
+        marker = {"color": [lo], "cmin": lo, "cmax": hi,
+                  "colorscale": wavelength_colorscale(lo, hi),
+                  "colorbar": {"title": {"text": "received<br>wavelength (nm)"},
+                               "tickvals": [300, 380, 500, 600, 700, 780, 860]}}
+        name = "wavelength scale"
+    else:
+        lo, hi = scale["range"] if scale["range"] else (float("nan"),) * 2
+        return go.Scatter3d(x=[None], y=[None], z=[None], mode="markers", showlegend=True,
+                            name=f"D = {fmt_num(lo)} to {fmt_num(hi)}; {VISIBLE_NOTE}",
+                            marker={"size": 0.1})
+    marker.update(size=0.1, showscale=True)
+    return go.Scatter3d(x=[None], y=[None], z=[None], mode="markers", name=name,
+                        showlegend=False, hoverinfo="skip", marker=marker,
+                        meta={"note": VISIBLE_NOTE})
 
 
 def camera_view(mesh, motion, t_obs, *, projection="angular", direction=None, up=None,
                 fov_deg=None, doppler=False, lambda_source=580.0, searchlight=False,
                 silhouette=False, backend="matplotlib", method="auto", ax=None, fig=None,
                 title=None, texture=None, effects=None, emission=None, size=(256, 256),
-                supersample=1, exposure=None, camera_velocity=(0.0, 0.0, 0.0)):
+                supersample=1, exposure=None, camera_velocity=(0.0, 0.0, 0.0),
+                colour="physical", colorbar=None):
     r"""Draw the observer's camera image (see :func:`camera_image` for the parameters).
 
     .. math:: \text{pixel} \mapsto \text{its past light ray} \mapsto \text{first body point}
@@ -331,6 +461,18 @@ camera_velocity
     fig : plotly.graph_objects.Figure, optional
         (plotly backend)
     title : str, optional
+    colour : {"physical", "false"}
+        How the image shows the received light. ``"physical"``: the colours the eye would
+        see (with Doppler colour on, a body can go dark: its light has left the visible
+        band, 380-780 nm; the colour bar says so). ``"false"``: the Doppler factor
+        :math:`D` of every pixel on a diverging colour map, logarithmic in :math:`D` and
+        centred on :math:`D = 1` (blue: blue-shifted, :math:`D > 1`; red: red-shifted),
+        with its colour bar; readable whatever the shift.
+    colorbar : bool, optional
+        Draw the colour bar. Default: on for ``colour="false"`` and for Doppler-coloured
+        physical images (a bar of received wavelength in nm, the image's range marked,
+        when the body emits one wavelength ``lambda_source``; otherwise a note with the
+        range of :math:`D`).
 
     Returns
     -------
@@ -338,7 +480,9 @@ camera_velocity
 
     Notes
     -----
-    The paper's figs. 8, 8_new and its camera figure, ray traced.
+    The paper's figs. 8, 8_new and its camera figure, ray traced. The received wavelength
+    of a monochromatic source is :math:`\lambda_s / D`; the visible band is
+    :data:`relcourse.optics.VISIBLE_NM`.
 
     Examples
     --------
@@ -348,9 +492,14 @@ camera_velocity
     >>> f = rcp.camera_view(s, rc.Inertial([0.8, 0, 0]), 0.0, size=(32, 32))
     >>> len(f.axes[0].images)                       # one ray-traced image
     1
+    >>> f = rcp.camera_view(s, rc.Inertial([0.8, 0, 0]), 0.0, size=(32, 32), colour="false")
+    >>> f.axes[0].child_axes[0].get_ylabel().splitlines()[0]     # the colour bar of D
+    'Doppler factor D (false colour, log scale)'
     """
     if backend not in ("matplotlib", "plotly"):
         raise ValueError(f"backend: must be 'matplotlib' or 'plotly'; got {backend!r}")
+    if colour not in COLOURS:
+        raise ValueError(f"colour: must be one of {COLOURS}; got {colour!r}")
     img = camera_image(mesh, motion, t_obs, projection=projection, direction=direction, up=up,
                        fov_deg=fov_deg, doppler=doppler, lambda_source=lambda_source,
                        searchlight=searchlight, silhouette=silhouette, method=method,
@@ -358,15 +507,28 @@ camera_velocity
                        supersample=supersample, exposure=exposure,
                        camera_velocity=camera_velocity)
     if title is None:
-        title = _title(img)
+        title = _title(img) if colour == "physical" else _title(img).replace(
+            _WHAT[img.effects], "false colour: Doppler factor D")
+    scale = _colour_scale(img, colour, doppler, emission, lambda_source)
+    if colorbar is None:
+        colorbar = scale["kind"] != "none"
+    shown = img if scale["rgb"] is None else replace(img, rgb=scale["rgb"])
     if backend == "plotly":
         fig = new_figure(fig)
-        fig.add_traces(camera_traces(img))
-        fig.update_layout(camera_layout(img, title))
+        fig.add_traces(camera_traces(shown))
+        fig.update_layout(camera_layout(shown, title))
+        if colorbar and scale["kind"] != "none":
+            fig.add_trace(_plotly_colorbar(scale))
         return fig
     f, ax = new_axes(ax, figsize=(6.0, 6.0 * img.rgb.shape[0] / img.rgb.shape[1] + 0.4))
     ax.set_facecolor(_SKY)
-    ax.imshow(img.rgb, extent=img.extent, origin="upper", interpolation="antialiased")
+    ax.imshow(shown.rgb, extent=img.extent, origin="upper", interpolation="antialiased")
+    if colorbar and scale["kind"] != "none":
+        _mpl_colorbar(f, ax, scale)
+    if scale["kind"] == "wavelength" and scale["dark"]:
+        # some of the body's light left the visible band: outline where the body is
+        ax.contour(np.asarray(img.image.hit, dtype=float), levels=[0.5], extent=img.extent,
+                   origin="upper", colors="#9a9a9a", linewidths=0.9, linestyles="--")
     if img.silhouette is not None:
         s = img.silhouette
         ax.plot(s[:, 0], s[:, 1], "-", color=COLORS["silhouette"], lw=1.5, label="silhouette")
