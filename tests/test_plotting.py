@@ -200,7 +200,7 @@ def test_snapshot_vertices_equal_rc_apparent():
     mesh = shapes.sphere(radius=1.0, n_theta=8, n_phi=12)
     m = rc.Inertial([0.9, 0.0, 0.0], a=[0.0, 3.0, 0.0])
     times = [-5.0, 0.0, 5.0]
-    fig = rcp.snapshots(mesh, m, times)
+    fig = rcp.snapshots(mesh, m, times, plane=None)         # one 3D scene, every time
     seen = [t for t in fig.data if t.meta["kind"] == "seen"]
     meas = [t for t in fig.data if t.meta["kind"] == "measured"]
     assert len(seen) == len(meas) == 3
@@ -216,10 +216,56 @@ def test_snapshot_vertices_equal_rc_apparent():
         _, x_ref = inertial_emission_mp([0.9, 0, 0], [0, 3, 0], mesh.vertices[k], 5.0)
         np.testing.assert_allclose([seen[2].x[k], seen[2].y[k], seen[2].z[k]], x_ref,
                                    atol=1e-12)
-    # one length scale for all panels
-    spans = [np.diff(fig.layout[f"scene{'' if k == 0 else k + 1}"].xaxis.range)[0]
-             for k in range(3)]
-    assert max(spans) == pytest.approx(min(spans))
+    # one scene whose ranges hold every body, and a label per time
+    assert sum(1 for k in fig.layout if k.startswith("scene")) == 1
+    labels = [t.text[0] for t in fig.data if t.meta["kind"] == "label"]
+    assert labels == ["t_obs = -5 s", "t_obs = 0 s", "t_obs = 5 s"]
+    for ax, col in ((fig.layout.scene.xaxis, 0), (fig.layout.scene.yaxis, 1)):
+        for tr in seen:
+            v = np.asarray(tr.x if col == 0 else tr.y, dtype=float)
+            assert ax.range[0] <= v.min() and v.max() <= ax.range[1]
+
+
+def test_snapshots_2d_strip_has_fixed_equal_axes_and_the_outline_of_the_projection():
+    mesh = shapes.sphere(radius=1.0, n_theta=16, n_phi=32)
+    m = rc.Inertial([0.8, 0.0, 0.0], a=[0.0, 3.0, 0.0])
+    times = [-4.0, 0.0, 4.0]
+    fig = rcp.snapshots(mesh, m, times)
+    assert fig.layout.meta["plane"] == "xy"         # the plane of the motion and the sight line
+    axes = [fig.layout[f"xaxis{'' if k == 0 else k + 1}"] for k in range(3)]
+    yaxes = [fig.layout[f"yaxis{'' if k == 0 else k + 1}"] for k in range(3)]
+    assert all(a.range == axes[0].range for a in axes)           # fixed across the strip
+    assert all(a.range == yaxes[0].range for a in yaxes)
+    # equal scale: data units per pixel equal in x and y (the domains are in pixels)
+    w = fig.layout.width - fig.layout.margin.l - fig.layout.margin.r
+    h = fig.layout.height - fig.layout.margin.t - fig.layout.margin.b
+    for xa, ya in zip(axes, yaxes, strict=True):
+        px_x = (xa.domain[1] - xa.domain[0]) * w
+        px_y = (ya.domain[1] - ya.domain[0]) * h
+        assert px_x >= 350
+        ux = (xa.range[1] - xa.range[0]) / px_x
+        uy = (ya.range[1] - ya.range[0]) / px_y
+        assert ux == pytest.approx(uy, rel=0.01)
+    seen = [t for t in fig.data if t.meta["kind"] == "seen"]
+    for tr, t in zip(seen, times, strict=True):
+        v = rc.apparent(mesh, m, t).vertices[:, :2]
+        x, y = np.asarray(tr.x, dtype=float), np.asarray(tr.y, dtype=float)
+        ok = np.isfinite(x)
+        # the outline reaches the extremes of the projected apparent vertices ...
+        np.testing.assert_allclose([x[ok].min(), x[ok].max(), y[ok].min(), y[ok].max()],
+                                   [v[:, 0].min(), v[:, 0].max(), v[:, 1].min(),
+                                    v[:, 1].max()], atol=1e-12)
+        # ... and every outline point is a projected apparent vertex
+        d = np.min(np.hypot(x[ok, None] - v[None, :, 0], y[ok, None] - v[None, :, 1]), axis=1)
+        assert d.max() < 1e-12
+
+
+def test_snapshots_view_plane_follows_the_motion():
+    cow_like = shapes.Mesh(shapes.cube(1.0).vertices * [2.0, 0.6, 1.0], shapes.cube(1.0).faces)
+    down = rc.Inertial([0.0, 0.0, -0.95])
+    assert rcp.snapshots(cow_like, down, [0.0]).layout.meta["plane"] == "xz"
+    side = rc.Inertial([0.0, 0.9, 0.0], a=[0.0, 0.0, 5.0])
+    assert rcp.snapshots(cow_like, side, [0.0]).layout.meta["plane"] == "yz"
 
 
 def test_snapshots_plane_view_of_a_line_fig12():
@@ -240,7 +286,7 @@ def test_snapshots_plane_view_of_a_line_fig12():
 def test_snapshots_invisible_vertices_are_dropped():
     m = rc.BornRigid(0.5)
     mesh = shapes.sphere(radius=1.0, n_theta=6, n_phi=8)
-    fig = rcp.snapshots(mesh, m, [-3.0, 1.0], measured=False)
+    fig = rcp.snapshots(mesh, m, [-3.0, 1.0], measured=False, plane=None)
     seen = [t for t in fig.data if t.meta["kind"] == "seen"]
     assert len(seen[0].x) == 0                    # before the horizon: nothing
     am = rc.apparent(mesh, m, 1.0)

@@ -43,6 +43,7 @@ __all__ = [
     "plotly_legend",
     "style_axes",
     "time_colors",
+    "wrap_title",
 ]
 
 import math
@@ -138,6 +139,26 @@ def fmt_time(t, name="t_obs", digits=2):
     if t != 0 and abs(t) >= 10 ** digits:
         digits = math.floor(math.log10(abs(t))) + 1
     return f"{name} = {fmt_num(t, digits)} {TIME_UNIT}"
+
+
+def wrap_title(text, width_px, font_px=16, sep="<br>"):
+    """Break a title into lines that fit ``width_px`` (about 0.55 em per character).
+
+    Examples
+    --------
+    >>> wrap_title("fig. 5: a sphere at half the speed of light", 220)
+    'fig. 5: a sphere at half<br>the speed of light'
+    """
+    per_line = max(int(width_px / (0.55 * font_px)), 12)
+    lines, cur = [], ""
+    for word in str(text).split(" "):
+        if cur and len(cur) + 1 + len(word) > per_line:
+            lines.append(cur)
+            cur = word
+        else:
+            cur = f"{cur} {word}" if cur else word
+    lines.append(cur)
+    return sep.join(lines)
 
 
 def grid_shape(n, cols=None, target="book"):
