@@ -579,3 +579,96 @@ def test_notebook_setup_shows_plain_figures_as_png_in_a_kernel(tmp_path, monkeyp
     fig_out = out.cells[1].outputs
     assert len(fig_out) == 1 and "image/png" in fig_out[0]["data"]   # shown once, as PNG
     assert out.cells[2].outputs[0]["text"].strip() == "False"        # pyplot never loaded
+
+
+# --------------------------------------------------------------------------- equal scale
+def _units_per_px(ax):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    FigureCanvasAgg(ax.figure).draw()
+    bb = ax.get_window_extent()
+    (x0, x1), (t0, t1) = ax.get_xlim(), ax.get_ylim()
+    return (x1 - x0) / bb.width, (t1 - t0) / bb.height
+
+
+@pytest.mark.parametrize("kw", [
+    {"t_obs": [2.0, 4.0]},                                         # notebook 01
+    {"t_obs": [1.0], "t_range": (-4.0, 6.0), "x_range": (-1.0, 12.0)},
+])
+def test_minkowski_is_at_equal_scale_and_no_sliver(kw):
+    fig = rcp.minkowski_diagram(rc.Inertial([0.9, 0, 0]), [[0, 0, 0]], **kw)
+    ax = fig.axes[0]
+    ux, ut = _units_per_px(ax)
+    assert ux == pytest.approx(ut, rel=0.01)          # light lines at 45 degrees
+    bb = ax.get_window_extent()
+    assert bb.width >= 350 and bb.height >= 230
+    # the legend lies outside the data area
+    lb = ax.get_legend().get_window_extent()
+    assert lb.x0 >= bb.x1 or lb.y1 <= bb.y0
+
+
+def test_minkowski_horizons_are_named_and_placed_correctly():
+    alpha, v0, x0 = 0.8, 0.4, 1.5
+    m = rc.BornRigid(alpha, v0=v0, x0=[x0, 0, 0])
+    g = 1 / np.sqrt(1 - v0**2)
+    t_p, x_p = -g * v0 / alpha, x0 - g / alpha                     # the pivot, by hand
+    fig = rcp.minkowski_diagram(m, [[0, 0, 0], [1.0, 0, 0]], t_obs=[1.0], t_range=(-4, 4))
+    ax = fig.axes[0]
+    fut = next(ln for ln in ax.lines if ln.get_label().startswith("future horizon"))
+    past = next(ln for ln in ax.lines if ln.get_label().startswith("past horizon"))
+    xf, tf = fut.get_xdata(), fut.get_ydata()
+    np.testing.assert_allclose(tf - t_p, xf - x_p, atol=1e-12)      # t - t_P = x - x_P
+    xq, tq = past.get_xdata(), past.get_ydata()
+    np.testing.assert_allclose(tq + xq, t_p + x_p, atol=1e-12)      # t + x = t*
+    assert np.all(xq >= x_p)                 # the asymptote of the worldlines (x > x_P)
+    # the body's worldlines approach the future horizon as t grows and the past one as
+    # t falls: the gap shrinks (here for the reference point, sampled by hand)
+    for t_far, horizon_x in ((30.0, x_p + (30.0 - t_p)), (-30.0, x_p - (-30.0 - t_p))):
+        x_far = float(m.position([0, 0, 0], t_far)[0])
+        assert 0 < x_far - horizon_x < 0.1
+    # the past horizon sets visibility: nothing is seen before t* = t_P + x_P
+    star = next(ln for ln in ax.lines if ln.get_label().startswith("visibility threshold"))
+    assert star.get_ydata()[0] == pytest.approx(t_p + x_p)
+    assert float(m.first_visible([0, 0, 0])) == pytest.approx(t_p + x_p)
+    assert f"{t_p + x_p:.3g}" in past.get_label()
+
+
+def _crossing(motion, p, x0, t0, slope):
+    """The lab time where the line t = t0 + slope (x - x0) meets point p's worldline."""
+    tt = np.linspace(t0 - 20, t0 + 20, 400001)
+    g = tt - t0 - slope * (motion.position(p, tt)[:, 0] - x0)
+    k = int(np.nonzero(np.diff(np.sign(g)))[0][0])
+    return tt[k] - g[k] * (tt[k + 1] - tt[k]) / (g[k + 1] - g[k])
+
+
+def test_born_rigid_simultaneity_lines_are_rest_frames_of_every_point():
+    m = rc.BornRigid(0.5)
+    pts = [[0, 0, 0], [1.0, 0, 0], [2.0, 0, 0]]
+    fig = rcp.minkowski_diagram(m, pts, t_range=(0.0, 6.0), apparent=False, cones=False)
+    lines = [ln for ln in fig.axes[0].lines
+             if ln.get_color() == "#999999" and len(ln.get_xdata()) == 2]
+    assert len(lines) == 3
+    for ln in lines:
+        (xa, xb), (ta, tb) = ln.get_xdata(), ln.get_ydata()
+        assert (xa, ta) == pytest.approx(m.pivot[::-1])             # through the pivot
+        slope = (tb - ta) / (xb - xa)
+        for p in pts:                 # every point crossed has dx/dt = slope: one frame
+            t = _crossing(m, p, xa, ta, slope)
+            assert float(m.velocity(p, t)[0]) == pytest.approx(slope, abs=1e-6)
+
+
+def test_bell_simultaneity_shows_the_ships_not_at_rest_together():
+    ships = rc.EqualAcceleration(0.5)
+    ends = [[0, 0, 0], [1.0, 0, 0]]
+    fig = rcp.minkowski_diagram(ships, ends, t_range=(0.0, 6.0), apparent=False,
+                                cones=False)
+    lines = [ln for ln in fig.axes[0].lines
+             if ln.get_label() == "simultaneous for the rear ship"
+             or (ln.get_color() == "#999999" and len(ln.get_xdata()) == 2)]
+    assert len(lines) == 3
+    for ln in lines:
+        (xa, xb), (ta, tb) = ln.get_xdata(), ln.get_ydata()
+        v_rear = float(ships.velocity(ends[0], ta)[0])
+        assert (tb - ta) / (xb - xa) == pytest.approx(v_rear)      # the rear's frame
+        assert float(ships.position(ends[1], tb)[0]) == pytest.approx(xb, abs=1e-3)
+        assert float(ships.velocity(ends[1], tb)[0]) > v_rear + 1e-3   # front moves faster

@@ -35,6 +35,7 @@ __all__ = [
     "axis_label",
     "doppler_norm_limits",
     "equal_limits",
+    "fit_to_content",
     "fmt_num",
     "fmt_time",
     "grid_shape",
@@ -299,6 +300,29 @@ def legend_outside(ax, where="right", ncols=1, **kw):
     if where == "right" and ncols > 1:
         opts["ncols"] = ncols
     return ax.legend(handles, labels, **opts)
+
+
+def fit_to_content(fig, pad_px=8, max_px=None):
+    """Grow a matplotlib figure (that relcourse created) until nothing is cut off at its
+    edges, e.g. a legend outside the axes; returns the figure.
+
+    Draws the figure off-screen (Agg) up to three times.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    canvas = FigureCanvasAgg(fig)
+    for _ in range(3):
+        canvas.draw()
+        bb = fig.get_tightbbox(canvas.get_renderer())
+        w, h = fig.get_size_inches()
+        need_w = max(w, bb.x1 + pad_px / fig.dpi) + max(0.0, -bb.x0)
+        need_h = max(h, bb.y1 + pad_px / fig.dpi) + max(0.0, -bb.y0)
+        if max_px is not None:
+            need_w = min(need_w, max_px / fig.dpi)
+        if need_w <= w + 1e-3 and need_h <= h + 1e-3:
+            break
+        fig.set_size_inches(need_w, need_h)
+    return fig
 
 
 def plotly_legend(where="right"):
