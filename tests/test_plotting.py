@@ -90,8 +90,19 @@ def test_lightcone_events_lie_on_the_drawn_cone(motion):
     # and the drawn cone surface is that cone, apex at the observation event
     cone = _trace(fig, "past light cone")
     X, Y, Z = (np.asarray(a, dtype=float) for a in (cone.x, cone.y, cone.z))
-    np.testing.assert_allclose(Z, t_obs - np.hypot(X, Y), atol=1e-12)
-    assert Z.max() == pytest.approx(t_obs)
+    if X.ndim == 1:
+        X, Y = np.meshgrid(X, Y)
+    drawn = np.isfinite(Z)
+    np.testing.assert_allclose(Z[drawn], t_obs - np.hypot(X, Y)[drawn], atol=1e-12)
+    assert np.nanmax(Z) == pytest.approx(t_obs)
+    # left out only below the diagram's time range
+    assert np.all(t_obs - np.hypot(X, Y)[~drawn] < fig.layout.scene.zaxis.range[0])
+    # and at equal scale: the aspect ratio is proportional to the axis ranges
+    sc = fig.layout.scene
+    spans = [np.diff(a.range)[0] for a in (sc.xaxis, sc.yaxis, sc.zaxis)]
+    ratios = [sc.aspectratio.x, sc.aspectratio.y, sc.aspectratio.z]
+    np.testing.assert_allclose(np.array(ratios) / np.array(spans),
+                               ratios[0] / spans[0], rtol=1e-9)
     # the events are on the worldlines: x(t_em) of the motion
     np.testing.assert_allclose(
         np.column_stack([x, y]), motion.position(body.vertices, t)[:, :2], atol=1e-12)
@@ -124,7 +135,7 @@ def test_lightcone_trace_sets_and_born_rigid_horizon():
     alpha, v0, x0 = 0.5, 0.2, 1.0
     m = rc.BornRigid(alpha, v0=v0, x0=[x0, 0, 0])
     fig = rcp.lightcone_diagram(m, shapes.circle(n=12), 0.0)
-    hz = _trace(fig, "Rindler horizon")
+    hz = _trace(fig, "past horizon t + x = t* (sets visibility)")
     X, Z = np.asarray(hz.x, dtype=float), np.asarray(hz.z, dtype=float)
     t_star = x0 - np.sqrt((1 + v0) / (1 - v0)) / alpha      # ERRATA row 53
     np.testing.assert_allclose(Z + X, t_star, atol=1e-12)    # null plane t + x = t*
@@ -672,3 +683,23 @@ def test_bell_simultaneity_shows_the_ships_not_at_rest_together():
         assert (tb - ta) / (xb - xa) == pytest.approx(v_rear)      # the rear's frame
         assert float(ships.position(ends[1], tb)[0]) == pytest.approx(xb, abs=1e-3)
         assert float(ships.velocity(ends[1], tb)[0]) > v_rear + 1e-3   # front moves faster
+
+
+def test_apparent_speed_divergence_uses_a_stated_symlog_axis_fig24():
+    m = rc.BornRigid(0.5)                       # fig. 24: seen coming out of its horizon
+    t = np.linspace(-1.9, 6.0, 200)
+    fig = rcp.apparent_speed_curve(m, [0, 0, 0], t, component="x")
+    ax = fig.axes[0]
+    assert ax.get_yscale() == "symlog" and "log beyond" in ax.get_ylabel()
+    v = ax.lines[0].get_ydata()
+    # eq. (39) by hand: d/dt [t^2 a / (2 + 2 t a)] = a t (2 + a t) / (2 (1 + a t)^2)
+    a = 0.5
+    np.testing.assert_allclose(v, a * t * (2 + a * t) / (2 * (1 + a * t) ** 2), rtol=1e-7,
+                               atol=1e-9)
+    assert v.min() < -100                      # the divergence at the horizon ...
+    lo, hi = ax.get_ylim()
+    assert lo <= v.min() and hi >= 1.0         # ... and the part near c both on the axis
+    # a bounded curve (fig. 20) stays linear
+    lin = rcp.apparent_speed_curve(rc.Inertial([0.9, 0, 0]), [0, 0, 0],
+                                   np.linspace(-5, 5, 81), component="x")
+    assert lin.axes[0].get_yscale() == "linear"

@@ -13,7 +13,72 @@ import numpy as np
 from ..appearance import apparent_separation, apparent_velocity
 from ..errors import as_vector3, check_finite
 from ._common import new_axes
-from ._style import COLORS, CYCLE, axis_label
+from ._style import (
+    COLORS,
+    CYCLE,
+    DPI,
+    axis_label,
+    fit_to_content,
+    legend_outside,
+    wrap_title,
+)
+
+_YSCALES = ("auto", "linear", "symlog", "log")
+#: Single-panel curve figures: a 460 px wide plot with the legend at its right.
+_FIGSIZE = (760 / DPI, 400 / DPI)
+
+
+def _axes(ax):
+    """``(fig, ax)``: the caller's axes, or a new figure sized for the book."""
+    created = ax is None
+    fig, ax = new_axes(ax, figsize=_FIGSIZE)
+    if created:
+        fig._relcourse_fit = True          # grown to its legend on every call
+    return fig, ax
+
+
+def _finish(fig, ax, title):
+    ax.set_title(wrap_title(title, 470, font_px=14, sep="\n"), fontsize="medium")
+    legend_outside(ax, "right")
+    if getattr(fig, "_relcourse_fit", False):
+        fit_to_content(fig)
+    return fig
+
+
+def _choose_yscale(ax, y, yscale, linthresh=1.0):
+    """Apply ``yscale``; ``"auto"`` picks a symmetric log axis (linear within
+    ``linthresh``) when a divergence would flatten the rest of the curve into a line.
+
+    Returns the scale used, and says it in the axis title (see the callers).
+    """
+    if yscale not in _YSCALES:
+        raise ValueError(f"yscale: must be one of {_YSCALES}; got {yscale!r}")
+    if yscale == "auto":
+        fin = np.abs(np.asarray(y, dtype=float))
+        fin = fin[np.isfinite(fin)]
+        typical = max(float(np.median(fin)) if fin.size else 1.0, linthresh)
+        yscale = "symlog" if fin.size and fin.max() > 50.0 * typical else "linear"
+    if yscale == "symlog":
+        from matplotlib.ticker import FuncFormatter, NullLocator
+
+        from ._style import fmt_num
+
+        ax.set_yscale("symlog", linthresh=linthresh, linscale=2.5)
+        fin = np.asarray(y, dtype=float)
+        fin = fin[np.isfinite(fin)]
+        lo, hi = (float(fin.min()), float(fin.max())) if fin.size else (-1.0, 1.0)
+        ticks = [0.0, 0.5 * linthresh, -0.5 * linthresh]
+        k = linthresh
+        while k <= max(abs(lo), abs(hi)) * 1.001:
+            ticks += [k, -k]
+            k *= 10.0
+        ax.set_yticks(sorted(v for v in ticks if lo - 1e-9 <= v <= hi + 1e-9 or
+                             abs(v) <= linthresh))
+        ax.yaxis.set_major_formatter(FuncFormatter(lambda v, _: fmt_num(v)))
+        ax.yaxis.set_minor_locator(NullLocator())
+    elif yscale == "log":
+        ax.set_yscale("log")
+    return yscale
 
 
 def _times(t_obs):
@@ -28,7 +93,7 @@ def _next_color(ax):
 
 
 def apparent_length_curve(motion, xp_a, xp_b, t_obs, *, measured=True, label=None,
-                          method="auto", ax=None, title=None):
+                          method="auto", ax=None, title=None, yscale="linear"):
     r"""Apparent length :math:`|\mathbf x_{app}(b) - \mathbf x_{app}(a)|` against ``t_obs``.
 
     .. math:: l_{app}(t_{obs}) = \left|\mathbf x_{app}(\mathbf x'_b, t_{obs})
@@ -48,6 +113,9 @@ def apparent_length_curve(motion, xp_a, xp_b, t_obs, *, measured=True, label=Non
     method : {"auto", "exact", "solve"}
     ax : matplotlib.axes.Axes, optional
     title : str, optional
+    yscale : {"linear", "auto", "symlog", "log"}
+        ``"auto"``: a symmetric log axis when the length diverges (near a visibility
+        horizon), stated in the axis title.
 
     Returns
     -------
@@ -70,7 +138,7 @@ def apparent_length_curve(motion, xp_a, xp_b, t_obs, *, measured=True, label=Non
     xa = as_vector3("xp_a", xp_a)
     xb = as_vector3("xp_b", xp_b)
     t = _times(t_obs)
-    fig, ax = new_axes(ax)
+    fig, ax = _axes(ax)
     d = apparent_separation(motion, xa, xb, t, method=method)
     l_app = np.linalg.norm(d, axis=-1)
     col = _next_color(ax)
@@ -79,15 +147,14 @@ def apparent_length_curve(motion, xp_a, xp_b, t_obs, *, measured=True, label=Non
         l_meas = np.linalg.norm(motion.position(xb, t) - motion.position(xa, t), axis=-1)
         ax.plot(t, l_meas, color=COLORS["measured"], lw=1.2, ls="--",
                 label="measured length (same lab time)")
+    used = _choose_yscale(ax, l_app, yscale)
     ax.set_xlabel(axis_label("t_obs"))
-    ax.set_ylabel(axis_label("apparent length"))
-    ax.set_title(title if title is not None else "Apparent length against observation time")
-    ax.legend(fontsize="small")
-    return fig
+    ax.set_ylabel(axis_label("length") + (" (log scale above 1)" if used == "symlog" else ""))
+    return _finish(fig, ax, title if title is not None else "Apparent length")
 
 
 def apparent_speed_curve(motion, xp, t_obs, *, component=None, actual=True, label=None,
-                         method="auto", ax=None, title=None):
+                         method="auto", ax=None, title=None, yscale="auto"):
     r"""Apparent speed :math:`|d\mathbf x_{app}/dt_{obs}|` (or one component) against ``t_obs``.
 
     .. math:: \frac{d\mathbf x_{app}}{dt_{obs}} = \frac{\mathbf v(t_{em})}
@@ -108,6 +175,11 @@ def apparent_speed_curve(motion, xp, t_obs, *, component=None, actual=True, labe
     method : {"auto", "exact", "solve"}
     ax : matplotlib.axes.Axes, optional
     title : str, optional
+    yscale : {"auto", "linear", "symlog", "log"}
+        ``"auto"`` (default): linear, unless the speed diverges (a body seen coming out
+        of its visibility horizon, fig. 24: the image arrives from infinity), then a
+        symmetric log axis that is linear for :math:`|v| \le 1` and logarithmic beyond,
+        so that the part near the speed of light stays readable; the axis title says so.
 
     Returns
     -------
@@ -134,7 +206,7 @@ def apparent_speed_curve(motion, xp, t_obs, *, component=None, actual=True, labe
             raise ValueError(
                 f"component: must be None, 0, 1, 2, 'x', 'y' or 'z'; got {component!r}"
             )
-    fig, ax = new_axes(ax)
+    fig, ax = _axes(ax)
     v_app = apparent_velocity(motion, p, t, method=method)
     col = _next_color(ax)
     if component is None:
@@ -150,11 +222,15 @@ def apparent_speed_curve(motion, xp, t_obs, *, component=None, actual=True, labe
         ax.plot(t, ya, color=COLORS["actual"], lw=1.2, ls="--",
                 label=f"actual {what} (lab time t_obs)")
         ax.axhline(1.0, color=COLORS["observer"], lw=0.8, ls=":", label="speed of light c = 1")
+    ys = np.concatenate([np.asarray(line.get_ydata(), dtype=float) for line in ax.lines
+                         if len(line.get_ydata()) > 2] or [y])
+    used = _choose_yscale(ax, ys, yscale if ax.get_yscale() == "linear" else "linear")
+    if used == "linear" and ax.get_yscale() == "symlog":
+        used = "symlog"
     ax.set_xlabel(axis_label("t_obs"))
-    ax.set_ylabel(f"{what} (c = 1)")
-    ax.set_title(title if title is not None else f"Apparent {what} against observation time")
-    ax.legend(fontsize="small")
-    return fig
+    ax.set_ylabel(f"{what} (c = 1)" + ("\nlinear for |v| < 1, log beyond" if used == "symlog"
+                                       else ""))
+    return _finish(fig, ax, title if title is not None else f"Apparent {what}")
 
 
 def wavelength_curve(motion, xp, t_obs, *, lambda_source=580.0, band=True, label=None,
@@ -203,7 +279,7 @@ def wavelength_curve(motion, xp, t_obs, *, lambda_source=580.0, band=True, label
     lam_s = float(check_finite("lambda_source", lambda_source))
     if not lam_s > 0:
         raise ValueError(f"lambda_source: must be > 0 nm; got {lam_s!r}")
-    fig, ax = new_axes(ax)
+    fig, ax = _axes(ax)
     lam_r = np.asarray(optics.observed_wavelength(motion, p, t, lam_s, method=method))
     if band:
         lo, hi = optics.VISIBLE_NM
@@ -215,8 +291,10 @@ def wavelength_curve(motion, xp, t_obs, *, lambda_source=580.0, band=True, label
     ax.plot(t, lam_r, color=_next_color(ax) if not band else COLORS["actual"], lw=1.8,
             label=label or f"received wavelength, source {lam_s:g} nm", zorder=2)
     ax.axhline(lam_s, color=COLORS["measured"], lw=0.8, ls="--", label="source wavelength")
+    if band:
+        mid = np.clip(np.asarray(optics.wavelength_to_srgb(540.0), dtype=float), 0, 1)
+        ax.fill_between([], [], color=mid, alpha=0.35,
+                        label="visible band 380-780 nm, in its colours")
     ax.set_xlabel(axis_label("t_obs"))
     ax.set_ylabel("received wavelength (nm)")
-    ax.set_title(title if title is not None else "Received wavelength against observation time")
-    ax.legend(fontsize="small")
-    return fig
+    return _finish(fig, ax, title if title is not None else "Received wavelength")

@@ -10,14 +10,17 @@ The events come from :func:`relcourse.emission_event` and the worldlines from
 ``motion.position``: this module only draws them.
 """
 
-__all__ = ["lightcone_diagram"]
+__all__ = ["HORIZON_NAME", "lightcone_diagram"]
 
 import numpy as np
 
 from ..appearance import emission_event
 from ..errors import check_finite
 from ._common import as_body, has_connectivity, mesh_traces, new_figure, segments
-from ._style import COLORS, axis_label
+from ._style import COLORS, axis_label, fmt_time, wrap_title
+
+#: Name of the trace of a Born-rigid body's past horizon, the null plane t + x = t*.
+HORIZON_NAME = "past horizon t + x = t* (sets visibility)"
 
 
 def _subsample(n, k):
@@ -92,15 +95,18 @@ def lightcone_diagram(motion, body, t_obs, *, t_range=None, n_samples=120, max_w
     plotly.graph_objects.Figure
         Trace names: ``"worldlines"``, ``"past light cone"``, ``"emission events"``,
         ``"emission events (points)"``, ``"light rays"``, ``"apparent shape"``,
-        ``"observer worldline"``, ``"observer"``, ``"Rindler horizon"``.
+        ``"observer worldline"``, ``"observer"``, and :data:`HORIZON_NAME` (the past
+        horizon of a Born-rigid body). The axes are at equal scale (45-degree light cone).
 
     Notes
     -----
     The emission condition is the paper's eq. (extra1) (inertial) and its section 3
     (Born-rigid); the figures are its figs. 1-4 (inertial), 27 and 34 (accelerated).
-    The horizon drawn is the null plane :math:`t + x = t^*` through the observer's
-    visibility threshold :math:`t^*` = ``motion.first_visible`` (ERRATA row 53): before
-    :math:`t^*` no light from the body has reached the observer.
+    The horizon drawn is the body's **past horizon**, the null plane
+    :math:`t + x = t^* = t_P + x_P` through the pivot and the observer's visibility
+    threshold :math:`t^*` = ``motion.first_visible`` (ERRATA row 53): every event of the
+    body has :math:`t + x > t^*`, so before :math:`t^*` no light from it has reached the
+    observer. (The future horizon :math:`t - t_P = x - x_P` is not drawn.)
 
     Examples
     --------
@@ -141,12 +147,32 @@ def lightcone_diagram(motion, body, t_obs, *, t_range=None, n_samples=120, max_w
 
     ok = np.asarray(ev.visible, dtype=bool)
     reach = max(t_obs - t_lo, 1e-9)
+    ev_pts = np.column_stack([x_em[:, 0], x_em[:, 1], t_em])
+    # equal scale in x, y and t (the cone at 45 degrees), with no sliver
+    pts = np.concatenate([wl[np.isfinite(wl).all(axis=1)],
+                          ev_pts[np.isfinite(ev_pts).all(axis=1)],
+                          [[0.0, 0.0, t_lo], [0.0, 0.0, t_hi]]])
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    lo[:2] = np.minimum(lo[:2], -0.35 * reach)
+    hi[:2] = np.maximum(hi[:2], 0.35 * reach)
+    span = hi - lo
+    need = (t_hi - t_lo) / 2.2                       # x, y at least t span / 2.2
+    for k in (0, 1):
+        if span[k] < need:
+            c = 0.5 * (lo[k] + hi[k])
+            lo[k], hi[k] = c - need / 2, c + need / 2
+    lo[:2] -= 0.04 * (hi[:2] - lo[:2])
+    hi[:2] += 0.04 * (hi[:2] - lo[:2])
+    ranges = [[float(lo[0]), float(hi[0])], [float(lo[1]), float(hi[1])], [t_lo, t_hi]]
     if cone:
-        r = np.linspace(0.0, reach, 24)
-        ph = np.linspace(0.0, 2 * np.pi, 61)
-        R, P = np.meshgrid(r, ph)
+        # the cone over the whole x-y box (NaN below the time range): clean box edges
+        gx = np.union1d(np.linspace(lo[0], hi[0], 41), [0.0])
+        gy = np.union1d(np.linspace(lo[1], hi[1], 41), [0.0])
+        X, Y = np.meshgrid(gx, gy)
+        Z = t_obs - np.hypot(X, Y)
+        Z[Z < t_lo] = np.nan
         fig.add_trace(go.Surface(
-            x=R * np.cos(P), y=R * np.sin(P), z=t_obs - R, name="past light cone",
+            x=X, y=Y, z=Z, name="past light cone",
             showscale=False, opacity=0.25, hoverinfo="skip", showlegend=True,
             colorscale=[[0, COLORS["cone"]], [1, COLORS["cone"]]],
         ))
@@ -186,26 +212,32 @@ def lightcone_diagram(motion, body, t_obs, *, t_range=None, n_samples=120, max_w
     if horizon:
         t_star = _horizon_threshold(motion, xp)
         if t_star is not None:
-            pts = np.concatenate([wl[:, :2], [[-reach, -reach], [reach, reach]]])
-            xs = np.array([np.nanmin(pts[:, 0]), np.nanmax(pts[:, 0])])
-            ys = np.array([np.nanmin(pts[:, 1]), np.nanmax(pts[:, 1])])
+            xs = np.linspace(ranges[0][0], ranges[0][1], 2)
+            ys = np.linspace(ranges[1][0], ranges[1][1], 2)
             X, Y = np.meshgrid(xs, ys)
             fig.add_trace(go.Surface(
-                x=X, y=Y, z=t_star - X, name="Rindler horizon", showscale=False,
+                x=X, y=Y, z=t_star - X, name=HORIZON_NAME, showscale=False,
                 opacity=0.2, showlegend=True, hoverinfo="skip",
                 colorscale=[[0, COLORS["horizon"]], [1, COLORS["horizon"]]],
             ))
 
     if title is None:
-        title = f"Observer's past light cone at t_obs = {t_obs:g} s"
+        title = f"Past light cone at {fmt_time(t_obs)}"
+    sizes = np.array([r[1] - r[0] for r in ranges])
+    ratio = sizes / sizes.max()
     fig.update_layout(
-        title=title,
+        title={"text": wrap_title(title, 700), "x": 0.02, "xanchor": "left"},
         scene={
-            "xaxis_title": axis_label("x"), "yaxis_title": axis_label("y"),
-            "zaxis_title": axis_label("t"), "aspectmode": "data",
-            "zaxis": {"range": [t_lo, t_hi]},
+            "xaxis": {"title": axis_label("x"), "range": ranges[0]},
+            "yaxis": {"title": axis_label("y"), "range": ranges[1]},
+            "zaxis": {"title": axis_label("t"), "range": ranges[2]},
+            "aspectmode": "manual",
+            "aspectratio": {"x": float(ratio[0]), "y": float(ratio[1]), "z": float(ratio[2])},
+            "domain": {"x": [0.0, 0.72], "y": [0.0, 1.0]},
         },
-        legend={"itemsizing": "constant"},
-        margin={"l": 0, "r": 0, "t": 40, "b": 0},
+        legend={"x": 0.74, "xanchor": "left", "y": 0.95, "yanchor": "top",
+                "itemsizing": "constant"},
+        width=760, height=560,
+        margin={"l": 0, "r": 0, "t": 50, "b": 0},
     )
     return fig

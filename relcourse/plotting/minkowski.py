@@ -16,7 +16,16 @@ import numpy as np
 from ..appearance import apparent_position, emission_event
 from ..errors import check_finite
 from ._common import as_body, new_axes
-from ._style import COLORS, CYCLE, DPI, axis_label, fit_to_content, fmt_num, legend_outside
+from ._style import (
+    COLORS,
+    CYCLE,
+    DPI,
+    axis_label,
+    fit_to_content,
+    fmt_num,
+    legend_outside,
+    wrap_title,
+)
 
 
 def _pivot(motion):
@@ -271,8 +280,9 @@ def minkowski_diagram(motion, body, t_obs=(), *, t_range=None, x_range=None, n_s
             fig.set_size_inches(fig.get_size_inches()[0], (box_h + 95) / DPI)
     ax.set_xlabel(axis_label("x"))
     ax.set_ylabel(axis_label("t"))
-    ax.set_title(title if title is not None else
-                 "Worldlines (solid) and what is seen (dashed)", fontsize="medium")
+    ax.set_title(wrap_title(title if title is not None else
+                            "Worldlines (solid) and what is seen (dashed)", 440, 14, "\n"),
+                 fontsize="medium")
     leg = legend_outside(ax, "right")
     if handles and leg is not None:
         # one entry per point (colour) above the line styles

@@ -293,7 +293,7 @@ def update_lightcone(params=None):
     -------
     dict
         ``figure`` (a ``go.Figure`` from :func:`relcourse.plotting.lightcone_diagram`,
-        always with a ``"Rindler horizon"`` trace, empty for inertial motion), ``event``
+        always with a past-horizon trace, empty for inertial motion), ``event``
         (the :class:`~relcourse.EmissionEvent` of the body points), ``motion``, ``mesh``.
 
     Notes
@@ -310,7 +310,7 @@ def update_lightcone(params=None):
     import plotly.graph_objects as go
 
     from ..appearance import emission_event
-    from ..plotting.lightcone import lightcone_diagram
+    from ..plotting.lightcone import HORIZON_NAME, lightcone_diagram
 
     p = merge_params(LIGHTCONE_DEFAULTS, params)
     if p["shape"] not in ("point", "vertical line", "rod", "circle"):
@@ -329,12 +329,12 @@ def update_lightcone(params=None):
     fig = lightcone_diagram(motion, body, t, t_range=(t_lo, max(t, 0.0) + 1.0),
                             cone=True, rays=True, projection=True, horizon=True,
                             max_worldlines=9)
-    if not any(tr.name == "Rindler horizon" for tr in fig.data):
+    if not any(tr.name == HORIZON_NAME for tr in fig.data):
         fig.add_trace(go.Surface(x=[[0.0, 0.0]], y=[[0.0, 0.0]], z=[[0.0, 0.0]],
-                                 name="Rindler horizon", showscale=False, visible=False))
+                                 name=HORIZON_NAME, showscale=False, visible=False))
     vis = {"past light cone": p["cone"], "light rays": p["rays"],
            "apparent shape": p["projection"],
-           "Rindler horizon": p["horizon"] and p["motion"] == "born rigid"}
+           HORIZON_NAME: p["horizon"] and p["motion"] == "born rigid"}
     for tr in fig.data:
         if tr.name in vis:
             tr.visible = bool(vis[tr.name])
