@@ -91,3 +91,30 @@ def test_plotly_camera_view_carries_the_colour_bar():
 def test_colour_option_is_checked():
     with pytest.raises(ValueError, match="colour"):
         rcp.camera_view(SPHERE, HEAD_ON, 0.0, size=(16, 16), colour="rainbow")
+
+
+def test_doppler_map_false_colour_and_the_dark_note():
+    from relcourse.plotting._colour import parse_rgb
+
+    s = shapes.sphere(n_theta=8, n_phi=16)
+    m = rc.Inertial([0.6, 0.0, 0.0])
+    fig = rcp.doppler_map(s, m, -1.0, colour="false")
+    body = next(t for t in fig.data if t.name == "seen (false colour: D)")
+    am = rc.apparent(s, m, -1.0)
+    d = am.doppler[am.visible]
+    bar = next(t for t in fig.data if t.name == "Doppler factor scale")
+    lo, hi = 10 ** bar.marker.cmin, 10 ** bar.marker.cmax
+    assert lo * hi == pytest.approx(1.0) and lo <= d.min() and hi >= d.max()
+    ref = colormaps["RdBu"](LogNorm(lo, hi)(d))[:, :3]
+    np.testing.assert_allclose(parse_rgb(body.vertexcolor), ref, atol=1 / 255)
+    # physical colour: 580 nm / D leaves the visible band on part of the body: said so
+    phys = rcp.doppler_map(s, m, -1.0)
+    lam = 580.0 / d
+    assert lam.min() < 380 or lam.max() > 780
+    assert any(t.name.startswith("black: light outside the visible band") for t in phys.data)
+    wl = next(t for t in phys.data if t.name == "wavelength scale")
+    assert f"{lam.min():.0f}" in wl.marker.colorbar.title.text
+    slow = rcp.doppler_map(s, rc.Inertial([0.05, 0, 0]), -1.0)
+    assert not any(t.name.startswith("black:") for t in slow.data)
+    with pytest.raises(ValueError, match="colour"):
+        rcp.doppler_map(s, m, 0.0, colour="neon")

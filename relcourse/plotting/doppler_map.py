@@ -17,7 +17,7 @@ import numpy as np
 from ..errors import check_finite
 from ._colour import rgb_strings, wavelength_colorscale
 from ._common import as_body, mesh_traces, new_figure
-from ._style import COLORS, axis_label
+from ._style import COLORS, VISIBLE_NOTE, axis_label, fmt_num, fmt_time, wrap_title
 
 #: Range of the wavelength colour bar (nm): the visible band and some UV / IR (black).
 COLORBAR_NM = (300.0, 860.0)
@@ -96,26 +96,52 @@ def doppler_colors(doppler, lambda_source=580.0, searchlight=False, kind="specif
     return DopplerColors(wavelength=lam, rgb=rgb, brightness=bright)
 
 
-def _colorbar_trace(lo, hi):
-    """An invisible trace that carries the wavelength colour bar (nm)."""
+def _colorbar_trace(lo, hi, received=None):
+    """An invisible trace that carries the wavelength colour bar (nm); ``received`` (nm,
+    lo-hi) is the range the body's light arrives in, written under the bar's title."""
     import plotly.graph_objects as go
 
+    title = "received<br>wavelength (nm)"
+    if received is not None:
+        title += f"<br><i>this body: {fmt_num(received[0])}-{fmt_num(received[1])}</i>"
     return go.Scatter3d(
         x=[None], y=[None], z=[None], mode="markers", name="wavelength scale",
         showlegend=False, hoverinfo="skip",
         marker={
             "color": [lo], "cmin": lo, "cmax": hi, "size": 0.1,
             "colorscale": wavelength_colorscale(lo, hi),
-            "colorbar": {"title": {"text": "received<br>wavelength (nm)"},
-                         "tickvals": [300, 380, 450, 500, 550, 600, 650, 700, 780, 850]},
+            "colorbar": {"title": {"text": title},
+                         "tickvals": [300, 380, 450, 500, 550, 600, 650, 700, 780, 850],
+                         "len": 0.8},
             "showscale": True,
+        },
+    )
+
+
+def _doppler_colorbar_trace(lim):
+    """An invisible trace that carries the false-colour bar of D (log scale)."""
+    import plotly.graph_objects as go
+
+    from ._colour import doppler_plotly_colorscale, doppler_ticks
+
+    lo, hi = lim
+    ticks = doppler_ticks(lo, hi)
+    return go.Scatter3d(
+        x=[None], y=[None], z=[None], mode="markers", name="Doppler factor scale",
+        showlegend=False, hoverinfo="skip",
+        marker={
+            "color": [0.0], "cmin": float(np.log10(lo)), "cmax": float(np.log10(hi)),
+            "size": 0.1, "colorscale": doppler_plotly_colorscale(), "showscale": True,
+            "colorbar": {"title": {"text": "Doppler factor D<br>(false colour, log)"},
+                         "tickvals": np.log10(ticks).tolist(),
+                         "ticktext": [fmt_num(t) for t in ticks], "len": 0.8},
         },
     )
 
 
 def doppler_map(mesh, motion, t_obs, *, lambda_source=580.0, searchlight=False,
                 kind="specific", colorbar=True, observer=True, method="auto", fig=None,
-                title=None):
+                title=None, colour="physical"):
     r"""Plotly 3D apparent mesh coloured by the received wavelength of each vertex.
 
     Parameters
@@ -133,17 +159,24 @@ def doppler_map(mesh, motion, t_obs, *, lambda_source=580.0, searchlight=False,
     kind : {"specific", "bolometric"}
         Which searchlight exponent (:math:`D^3` or :math:`D^4`).
     colorbar : bool
-        Show a colour bar of wavelength (nm) with the spectral colours.
+        Show the colour bar: wavelength (nm) with the spectral colours and the body's
+        received range (``colour="physical"``), or D (``colour="false"``).
     observer : bool
         Mark the observer at the origin.
     method : {"auto", "exact", "solve"}
     fig : plotly.graph_objects.Figure, optional
     title : str, optional
+    colour : {"physical", "false"}
+        ``"physical"``: each vertex in the colour of its received wavelength, black where
+        the light has left the visible band (a legend entry says so when it happens);
+        ``"false"``: the Doppler factor D on a diverging colour map, logarithmic in D and
+        centred on D = 1 (blue: D > 1), readable at any shift.
 
     Returns
     -------
     plotly.graph_objects.Figure
-        The body trace is named ``"seen (Doppler colour)"``; its ``vertexcolor`` (faces),
+        The body trace is named ``"seen (Doppler colour)"`` (or ``"seen (false colour:
+        D)"``); its ``vertexcolor`` (faces),
         ``line.color`` (edges) or ``marker.color`` (points) hold ``"#rrggbb"`` colours of
         the visible vertices, and its ``customdata`` their received wavelengths (nm).
 
@@ -165,19 +198,35 @@ def doppler_map(mesh, motion, t_obs, *, lambda_source=580.0, searchlight=False,
     """
     import plotly.graph_objects as go
 
+    from ..optics import VISIBLE_NM
     from ..shapes import Mesh, apparent
+    from ._colour import doppler_false_rgb
 
+    if colour not in ("physical", "false"):
+        raise ValueError(f"colour: must be 'physical' or 'false'; got {colour!r}")
     t = float(check_finite("t_obs", t_obs))
     xp, body = as_body(mesh, "mesh")
     if body is None:
         body = Mesh(xp)
     am = apparent(body, motion, t, method=method)
     cols = doppler_colors(am.doppler, lambda_source, searchlight=searchlight, kind=kind)
-    strings = rgb_strings(cols.rgb)
+    ok = np.asarray(am.visible, dtype=bool)
+    lam_vis = cols.wavelength[ok & np.isfinite(cols.wavelength)]
+    received = (float(lam_vis.min()), float(lam_vis.max())) if lam_vis.size else None
+    dark = bool(received and (received[0] < VISIBLE_NM[0] or received[1] > VISIBLE_NM[1]))
+    if colour == "false":
+        rgb, lim = doppler_false_rgb(am.doppler)
+        if searchlight:
+            from .. import optics
+
+            rgb = rgb * np.asarray(optics.srgb_encode(np.clip(cols.brightness, 0, 1)))[:, None]
+        strings = rgb_strings(rgb)
+        name = "seen (false colour: D)"
+    else:
+        strings = rgb_strings(cols.rgb)
+        name = "seen (Doppler colour)"
     fig = new_figure(fig)
     pts = np.asarray(am.vertices, dtype=float)
-    ok = np.asarray(am.visible, dtype=bool)
-    name = "seen (Doppler colour)"
     if body.n_faces:
         tr = mesh_traces(pts, body, color=None, name=name, vertexcolor=strings)[0]
         tr.update(customdata=cols.wavelength[ok],
@@ -199,24 +248,36 @@ def doppler_map(mesh, motion, t_obs, *, lambda_source=580.0, searchlight=False,
         tr = go.Scatter3d(x=pts[ok, 0], y=pts[ok, 1], z=pts[ok, 2], mode="markers", name=name,
                           marker={"color": strings[ok], "size": 5},
                           customdata=cols.wavelength[ok])
-    tr.meta = {"t_obs": t, "lambda_source": float(lambda_source), "searchlight": searchlight}
+    tr.meta = {"t_obs": t, "lambda_source": float(lambda_source), "searchlight": searchlight,
+               "colour": colour, "received_nm": received}
     fig.add_trace(tr)
     if colorbar:
-        fig.add_trace(_colorbar_trace(*COLORBAR_NM))
+        fig.add_trace(_colorbar_trace(*COLORBAR_NM, received) if colour == "physical"
+                      else _doppler_colorbar_trace(lim))
+    if colour == "physical" and dark:
+        # say what a black patch means, in the legend
+        fig.add_trace(go.Scatter3d(x=[None], y=[None], z=[None], mode="markers",
+                                   name="black: " + VISIBLE_NOTE.split(": ", 1)[1],
+                                   marker={"color": "black", "size": 8, "symbol": "square"},
+                                   hoverinfo="skip"))
     if observer:
         fig.add_trace(go.Scatter3d(
             x=[0.0], y=[0.0], z=[0.0], mode="markers", name="observer",
             marker={"size": 5, "color": COLORS["observer"], "symbol": "diamond"},
         ))
     if title is None:
-        title = (f"Received colour of {float(lambda_source):g} nm light at t_obs = {t:g} s"
+        what = ("Doppler factor D (false colour)" if colour == "false" else
+                f"Received colour of {fmt_num(lambda_source)} nm light")
+        title = (f"{what}, {fmt_time(t)}"
                  + (" (brightness: searchlight factor)" if searchlight else ""))
     fig.update_layout(
-        title=title, paper_bgcolor="white",
-        legend={"orientation": "h", "x": 0.0, "y": -0.02},
+        title={"text": wrap_title(title, 700), "x": 0.02, "xanchor": "left"},
+        paper_bgcolor="white", width=760, height=560,
+        legend={"orientation": "h", "x": 0.0, "xanchor": "left", "y": 0.0,
+                "yanchor": "top"},
         scene={"xaxis_title": axis_label("x"), "yaxis_title": axis_label("y"),
                "zaxis_title": axis_label("z"), "aspectmode": "data",
-               "bgcolor": "#d9d9d9"},
-        margin={"l": 0, "r": 0, "t": 40, "b": 0},
+               "bgcolor": "#d9d9d9", "domain": {"x": [0.0, 0.85], "y": [0.08, 1.0]}},
+        margin={"l": 0, "r": 0, "t": 50, "b": 40},
     )
     return fig
