@@ -146,23 +146,23 @@ def test_bounds_do_not_depend_on_the_chunk_size(monkeypatch):
 
 
 def test_camera_axes_are_fixed_and_hold_every_frame():
+    # a sphere passing the observer at 6 light-seconds (doppler fig. 2 is on the x-axis)
     s = scenes.get("doppler_fig_2_sphere")
+    passing = rc.Inertial([0.6, 0.0, 0.0], a=[0.0, 6.0, 0.0])
     times = np.linspace(-10.0, 10.0, 9)
-    draw = animation._camera_drawer(s.mesh(), s.motion, times, "auto",
-                                    {"projection": "angular", "doppler": True})
-    limits, points = set(), []
+    draw = animation._camera_drawer(s.mesh(), passing, times, "auto",
+                                    {"projection": "angular", "size": (48, 48)})
+    limits, hits = set(), []
     for k in range(len(times)):
         ax = Figure().subplots()
         draw(ax, k)
         limits.add((ax.get_xlim(), ax.get_ylim()))
-        for coll in ax.collections:
-            for path in coll.get_paths():
-                points.append(path.vertices)
-    assert len(limits) == 1
-    (x0, x1), (y0, y1) = limits.pop()
-    pts = np.concatenate(points)
-    assert x0 <= pts[:, 0].min() and pts[:, 0].max() <= x1
-    assert y0 <= pts[:, 1].min() and pts[:, 1].max() <= y1
+        im = ax.images[0]
+        hits.append(np.asarray(im.get_array())[..., :3].max(axis=-1) > 0.1)   # the body
+    assert len(limits) == 1                              # one view for the whole film
+    # and every frame's body lies inside it, clear of the image edges
+    for h in hits:
+        assert h.any() and not (h[0].any() or h[-1].any() or h[:, 0].any() or h[:, -1].any())
 
 
 def test_render_frames_still_returns_a_list():

@@ -703,3 +703,43 @@ def test_apparent_speed_divergence_uses_a_stated_symlog_axis_fig24():
     lin = rcp.apparent_speed_curve(rc.Inertial([0.9, 0, 0]), [0, 0, 0],
                                    np.linspace(-5, 5, 81), component="x")
     assert lin.axes[0].get_yscale() == "linear"
+
+
+def test_snapshot_drawer_follow_keeps_the_body_centred_at_one_scale():
+    from matplotlib.figure import Figure
+
+    mesh = shapes.sphere(radius=1.0, n_theta=8, n_phi=12)
+    m = rc.Inertial([0.9, 0.0, 0.0], a=[0.0, 4.0, 0.0])
+    times = np.linspace(-20.0, 20.0, 7)
+    draw = rcp.snapshot_drawer(mesh, m, times, plane="xy", frame="follow")
+    widths = set()
+    for k, t in enumerate(times):
+        ax = Figure().subplots()
+        draw(ax, k)
+        (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+        widths.add((round(x1 - x0, 9), round(y1 - y0, 9)))
+        v = rc.apparent(mesh, m, t).vertices
+        assert x0 < v[:, 0].min() and v[:, 0].max() < x1      # in view
+        c = 0.5 * (min(v[:, 0].min(), m.position(mesh.vertices, t)[:, 0].min())
+                   + max(v[:, 0].max(), m.position(mesh.vertices, t)[:, 0].max()))
+        assert 0.5 * (x0 + x1) == pytest.approx(c)             # centred on the body
+    assert len(widths) == 1                                    # one scale for the film
+    with pytest.raises(ValueError, match="frame"):
+        rcp.snapshot_drawer(mesh, m, times, frame="zoom")
+
+
+def test_camera_animation_before_the_horizon_draws_an_explained_empty_sky():
+    from matplotlib.figure import Figure
+
+    from relcourse.plotting import animation
+
+    sphere = shapes.sphere(radius=0.5, n_theta=8, n_phi=12)
+    m = rc.BornRigid(0.5, x0=[0.0, 3.0, 0.0])
+    times = np.array([-3.0, 1.0])
+    draw = animation._camera_drawer(sphere, m, times, "auto", {"size": (32, 32)})
+    ax = Figure().subplots()
+    draw(ax, 0)
+    assert not ax.images and "nothing visible yet" in ax.texts[0].get_text()
+    ax = Figure().subplots()
+    draw(ax, 1)
+    assert len(ax.images) == 1

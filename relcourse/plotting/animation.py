@@ -7,13 +7,22 @@ memory an animation needs does not grow with its number of frames. Frames are sn
 of the apparent shape (``kind="snapshot"``), camera images (``kind="camera"``,
 :func:`relcourse.plotting.camera_view`) or anything a callable draws.
 
-The axes stay fixed over an animation. For snapshots they are the exact bounding box of
-every frame, found by a first pass that computes the apparent positions of all frames in
-chunks and keeps only their running minimum and maximum; for the camera's angular
-projection they come from a coarse pass over at most :data:`COARSE_FRAMES` frames.
+The axes stay fixed over an animation (``frame="fixed"``), or follow the body at one fixed
+scale (``frame="follow"``). For snapshots the fixed axes are the exact bounding box of every
+frame, found by a first pass that computes the apparent positions of all frames in chunks
+and keeps only their running minimum and maximum; for the camera the view direction and
+the field of view (and a false-colour Doppler scale) come from a coarse pass over at most
+:data:`COARSE_FRAMES` frames of the apparent body.
 """
 
-__all__ = ["COARSE_FRAMES", "animate", "iter_frames", "render_frames", "snapshot_drawer"]
+__all__ = [
+    "COARSE_FRAMES",
+    "FRAMES",
+    "animate",
+    "iter_frames",
+    "render_frames",
+    "snapshot_drawer",
+]
 
 import gc
 import pathlib
@@ -21,11 +30,13 @@ import pathlib
 import numpy as np
 
 from ..errors import check_finite
-from ._common import as_body, edge_list
-from ._style import COLORS, axis_label
+from ._common import as_body
+from ._style import COLORS, axis_label, fmt_time, legend_outside
 
 _PLANES = {"xy": (0, 1), "xz": (0, 2), "yz": (1, 2)}
 _KINDS = ("snapshot", "camera")
+#: How an animation frames the body: fixed axes / view, or following the body.
+FRAMES = ("fixed", "follow")
 #: Frames sampled to fix the axes of a camera animation (angular projection).
 COARSE_FRAMES = 33
 # Points per chunk of the bounding-box pass (times x vertices): a few MB at a time.
@@ -59,22 +70,27 @@ def _bounds(body, motion, times, measured, method):
     return lo, hi
 
 
-def snapshot_drawer(mesh, motion, times, plane="xy", measured=True, method="auto"):
+def snapshot_drawer(mesh, motion, times, plane="xy", measured=True, method="auto",
+                    frame="fixed"):
     """A function ``draw(ax, k)`` that draws frame ``k`` (time ``times[k]``), shared limits.
 
-    The limits are the bounding box of every frame and the observer (computed once, in
-    chunks); each frame's geometry is computed when it is drawn. The animation and
-    ``relcourse render`` use it, so panels and frames share limits.
+    ``frame="fixed"``: the limits are the bounding box of every frame and the observer
+    (computed once, in chunks), the same for every frame. ``frame="follow"``: every frame
+    is centred on the body, with one common size (the largest frame's), so the body stays
+    in view and sizes still compare. Each frame's geometry is computed when it is drawn.
+    The animation and ``relcourse render`` use it, so panels and frames share limits.
 
     Parameters
     ----------
     mesh : relcourse.shapes.Mesh or array_like (N, 3)
     motion : relcourse.Motion
     times : sequence of float
-    plane : {"xy", "xz", "yz"}
+    plane : {"xy", "xz", "yz", "auto"}
+        ``"auto"``: the coordinate plane of the motion and the line of sight.
     measured : bool
-        Also draw the measured (same lab time) shape, faintly.
+        Also draw the measured (same lab time) shape, dashed.
     method : {"auto", "exact", "solve"}
+    frame : {"fixed", "follow"}
 
     Examples
     --------
@@ -86,89 +102,187 @@ def snapshot_drawer(mesh, motion, times, plane="xy", measured=True, method="auto
     ...                        rc.Inertial([0.6, 0, 0]), [-2.0, 2.0])
     >>> ax = Figure().subplots()
     >>> draw(ax, 0)
-    >>> len(ax.collections)                 # measured and seen rods
-    2
+    >>> sorted(ln.get_label() for ln in ax.lines)      # seen, measured, observer
+    ['measured', 'observer', 'seen']
     """
-    from matplotlib.collections import LineCollection
-
     from ..shapes import Mesh, apparent
+    from ._view import projected_lines, view_plane
 
-    if plane not in _PLANES:
-        raise ValueError(f"plane: must be 'xy', 'xz' or 'yz'; got {plane!r}")
+    if plane not in (*_PLANES, "auto"):
+        raise ValueError(f"plane: must be 'xy', 'xz', 'yz' or 'auto'; got {plane!r}")
+    if frame not in FRAMES:
+        raise ValueError(f"frame: must be one of {FRAMES}; got {frame!r}")
     xp, body = as_body(mesh, "mesh")
     if body is None:
         body = Mesh(xp)
     times = np.atleast_1d(np.asarray(times, dtype=float)).ravel()
+    if plane == "auto":
+        plane = view_plane(motion, body.vertices, times)
     i, j = _PLANES[plane]
     lo, hi = _bounds(body, motion, times, measured, method)
-    pad = 0.05 * max(float(np.max(hi - lo)), 1.0)
+    pad = 0.05 * max(float(max(hi[i] - lo[i], hi[j] - lo[j])), 1e-9)
     xlim, ylim = (lo[i] - pad, hi[i] + pad), (lo[j] - pad, hi[j] + pad)
-    edges = edge_list(body)
+    half = None
+    if frame == "follow":
+        half = _follow_half(body, motion, times, measured, method, (i, j))
 
     def draw(ax, k):
         t = float(times[k])
         seen = np.asarray(apparent(body, motion, t, method=method).vertices)
         meas = np.asarray(motion.position(body.vertices, t)) if measured else None
-        for pts, col, lw, alpha, label in [(meas, COLORS["measured"], 1.0, 0.5, "measured"),
-                                           (seen, COLORS["apparent"], 1.4, 1.0, "seen")]:
+        for pts, col, lw, ls, label in [(meas, COLORS["measured"], 1.4, "--", "measured"),
+                                        (seen, COLORS["apparent"], 2.2, "-", "seen")]:
             if pts is None:
                 continue
-            if edges is not None:
-                seg = pts[edges][:, :, [i, j]]
-                seg = seg[np.isfinite(seg).all(axis=(1, 2))]
-                ax.add_collection(LineCollection(seg, colors=col, linewidths=lw, alpha=alpha,
-                                                 label=label))
+            x, y, mode = projected_lines(pts, body, (i, j))
+            if mode == "markers":
+                ax.plot(x, y, "o", color=col, label=label, ms=5)
             else:
-                ax.plot(pts[:, i], pts[:, j], "o", color=col, alpha=alpha, label=label, ms=4)
-        ax.plot([0], [0], "D", color=COLORS["observer"], label="observer")
-        ax.set_xlim(*xlim)
-        ax.set_ylim(*ylim)
-        ax.set_aspect("equal")
+                ax.plot(x, y, ls, color=col, lw=lw, label=label)
+        ax.plot([0], [0], "D", color=COLORS["observer"], label="observer", ls="none")
+        if half is None:
+            ax.set_xlim(*xlim)
+            ax.set_ylim(*ylim)
+        else:
+            c = _centre(seen, meas, (i, j))
+            ax.set_xlim(c[0] - half[0], c[0] + half[0])
+            ax.set_ylim(c[1] - half[1], c[1] + half[1])
+        ax.set_aspect("equal", adjustable="box")
         ax.set_xlabel(axis_label("xyz"[i]))
         ax.set_ylabel(axis_label("xyz"[j]))
-        ax.set_title(f"Seen at t_obs = {t:.3g} s")
-        ax.legend(loc="upper right", fontsize="small")
+        ax.set_title(fmt_time(t))
+        legend_outside(ax, "right")
 
+    draw.plane = plane
     return draw
 
 
-def _coarse(times):
-    """At most COARSE_FRAMES indices of ``times``, evenly spread, first and last included."""
+def _centre(seen, meas, dims):
+    pts = [p[:, list(dims)] for p in (seen, meas) if p is not None]
+    pts = np.concatenate(pts)
+    pts = pts[np.isfinite(pts).all(axis=1)]
+    if len(pts) == 0:
+        return np.zeros(2)
+    return 0.5 * (pts.min(axis=0) + pts.max(axis=0))
+
+
+def _follow_half(body, motion, times, measured, method, dims):
+    """Half-widths of a view that follows the body: the largest frame's, padded."""
+    from ..appearance import apparent_position
+
+    xp = np.asarray(body.vertices, dtype=float)
+    big = np.zeros(2)
+    for k in _coarse(times, 4 * COARSE_FRAMES):
+        t = float(times[k])
+        parts = [np.asarray(apparent_position(motion, xp, t, method=method))]
+        if measured:
+            parts.append(np.asarray(motion.position(xp, t)))
+        pts = np.concatenate(parts)[:, list(dims)]
+        pts = pts[np.isfinite(pts).all(axis=1)]
+        if len(pts):
+            big = np.maximum(big, pts.max(axis=0) - pts.min(axis=0))
+    size = max(float(big.max()), 1e-9)
+    return 0.55 * np.maximum(big, 0.25 * size) + 0.05 * size
+
+
+def _coarse(times, at_most=COARSE_FRAMES):
+    """At most ``at_most`` indices of ``times``, evenly spread, first and last included."""
     n = len(times)
-    return np.unique(np.linspace(0, n - 1, min(n, COARSE_FRAMES)).round().astype(int))
+    return np.unique(np.linspace(0, n - 1, min(n, at_most)).round().astype(int))
 
 
-def _camera_drawer(mesh, motion, times, method, kwargs):
-    from .camera import camera_image, camera_view
+def _sky_extent(mesh, motion, t, direction, method):
+    """Angular radius (deg) of the apparent body about ``direction`` (None: nothing seen)
+    and the direction of its apparent centre."""
+    from ..optics import angular_separation, sky_direction
+    from ..shapes import apparent
 
+    v = np.asarray(apparent(mesh, motion, float(t), method=method).vertices, dtype=float)
+    v = v[np.isfinite(v).all(axis=1)]
+    if len(v) == 0:
+        return None, None
+    centre = sky_direction(v).mean(axis=0)
+    axis = centre if direction is None else np.asarray(direction, dtype=float)
+    return float(np.degrees(np.max(angular_separation(v, axis)))), centre
+
+
+def _camera_drawer(mesh, motion, times, method, kwargs, frame="fixed"):
+    """``draw(ax, k)`` for camera frames, the view fixed over the animation (or following
+    the body), with one field of view, and for false colour one Doppler scale.
+
+    ``kwargs["direction"]`` may be one direction or one per frame (N, 3).
+    """
+    from ..shapes import Mesh
+    from .camera import camera_view
+
+    if frame not in FRAMES:
+        raise ValueError(f"frame: must be one of {FRAMES}; got {frame!r}")
+    xp, body = as_body(mesh, "mesh")
+    if body is None:
+        body = Mesh(xp)
     kw = dict(kwargs)
-    if kw.get("direction") is None:
-        mid = camera_image(mesh, motion, float(times[len(times) // 2]), method=method,
-                           **{k: v for k, v in kw.items() if k != "direction"})
-        kw["direction"] = mid.direction
-    limits = None
-    if kw.get("projection", "angular") == "angular":
-        # Fixed axes: the extent of a coarse sample of frames (geometry only, no colours).
-        geo = {k: v for k, v in kw.items() if k in ("projection", "direction", "up")}
-        lo, hi = np.full(2, np.inf), np.full(2, -np.inf)
-        for k in _coarse(times):
-            try:
-                img = camera_image(mesh, motion, float(times[k]), method=method, **geo)
-            except ValueError:          # nothing visible yet at this time
-                continue
-            p = img.points[np.isfinite(img.points).all(axis=1)]
-            lo, hi = np.minimum(lo, p.min(axis=0)), np.maximum(hi, p.max(axis=0))
-        if np.all(np.isfinite(lo)):
-            c, h = 0.5 * (lo + hi), 0.55 * float(np.max(hi - lo)) + 1e-9
-            limits = (c[0] - h, c[0] + h), (c[1] - h, c[1] + h)
+    given = kw.pop("direction", None)
+    per_frame = None
+    if given is not None:
+        d = np.asarray(given, dtype=float)
+        if d.ndim == 2:
+            if d.shape != (len(times), 3):
+                raise ValueError(f"direction: one per frame must have shape ({len(times)}, 3); "
+                                 f"got {d.shape}")
+            per_frame = d
+        else:
+            per_frame = np.broadcast_to(d, (len(times), 3))
+    sample = _coarse(times)
+    fixed_dir = None
+    if per_frame is None and frame == "fixed":
+        cents = [c for c in (_sky_extent(body, motion, times[k], None, method)[1]
+                             for k in sample) if c is not None]
+        if cents:
+            fixed_dir = np.mean(cents, axis=0)
+            if np.linalg.norm(fixed_dir) < 1e-9:
+                fixed_dir = cents[len(cents) // 2]
+    if kw.get("fov_deg") is None:
+        ext = []
+        for k in sample:
+            axis = (per_frame[k] if per_frame is not None else fixed_dir)
+            r, _ = _sky_extent(body, motion, times[k], axis, method)
+            if r is not None:
+                ext.append(r)
+        kw["fov_deg"] = float(np.clip(2.3 * max(ext), 1.0, 150.0)) if ext else 60.0
+    if kw.get("colour") == "false" and kw.get("doppler_range") is None:
+        from ..shapes import apparent
+        from ._style import doppler_norm_limits
+
+        ds = [np.asarray(apparent(body, motion, float(times[k]), method=method).doppler)
+              for k in sample]
+        kw["doppler_range"] = doppler_norm_limits(np.concatenate(ds))
 
     def draw(ax, k):
-        camera_view(mesh, motion, float(times[k]), method=method, ax=ax, **kw)
-        if limits is not None:
-            ax.set_xlim(*limits[0])
-            ax.set_ylim(*limits[1])
+        t = float(times[k])
+        d = per_frame[k] if per_frame is not None else fixed_dir
+        try:
+            camera_view(body, motion, t, method=method, ax=ax, direction=d, **kw)
+        except ValueError as err:
+            if "visible" not in str(err):
+                raise
+            _empty_sky(ax, t, kw, err)
 
     return draw
+
+
+def _empty_sky(ax, t, kw, err):
+    """A frame before any light of the body arrives: the dark sky and a note."""
+    from .camera import _SKY
+
+    half = float(kw.get("fov_deg") or 60.0) / 2
+    ax.set_facecolor(_SKY)
+    ax.set_xlim(-half, half)
+    ax.set_ylim(-half, half)
+    ax.set_aspect("equal")
+    msg = str(err).split("(", 1)[-1].rstrip(")") if "(" in str(err) else ""
+    ax.text(0.5, 0.5, "nothing visible yet" + (f"\n({msg})" if msg else ""),
+            transform=ax.transAxes, ha="center", va="center", color="white")
+    ax.set_title(f"Camera, {fmt_time(t)}")
 
 
 def _times(t_obs):
@@ -178,18 +292,19 @@ def _times(t_obs):
     return times
 
 
-def _drawer(mesh, motion, times, kind, plane, measured, method, kwargs):
+def _drawer(mesh, motion, times, kind, plane, measured, method, kwargs, frame="fixed"):
     if callable(kind):
         return kind
     if kind == "snapshot":
-        return snapshot_drawer(mesh, motion, times, plane, measured, method)
+        return snapshot_drawer(mesh, motion, times, plane, measured, method, frame)
     if kind == "camera":
-        return _camera_drawer(mesh, motion, times, method, kwargs)
+        return _camera_drawer(mesh, motion, times, method, kwargs, frame)
     raise ValueError(f"kind: must be one of {_KINDS} or a callable draw(ax, k); got {kind!r}")
 
 
 def iter_frames(mesh, motion, t_obs, *, kind="snapshot", plane="xy", measured=True,
-                figsize=(6.0, 4.5), dpi=100, progress=True, method="auto", **kwargs):
+                figsize=(6.0, 4.5), dpi=100, progress=True, method="auto", frame="fixed",
+                **kwargs):
     """The frames of :func:`animate`, one RGB array at a time (a generator).
 
     Each frame is computed and drawn when it is requested, so only one frame is in memory
@@ -214,7 +329,7 @@ def iter_frames(mesh, motion, t_obs, *, kind="snapshot", plane="xy", measured=Tr
     from tqdm.auto import tqdm
 
     times = _times(t_obs)
-    draw = _drawer(mesh, motion, times, kind, plane, measured, method, kwargs)
+    draw = _drawer(mesh, motion, times, kind, plane, measured, method, kwargs, frame)
     fig = Figure(figsize=figsize, dpi=dpi, layout="constrained")
     canvas = FigureCanvasAgg(fig)
     with tqdm(total=times.size, desc="rendering frames", disable=not progress,
@@ -233,7 +348,8 @@ def iter_frames(mesh, motion, t_obs, *, kind="snapshot", plane="xy", measured=Tr
 
 
 def render_frames(mesh, motion, t_obs, *, kind="snapshot", plane="xy", measured=True,
-                  figsize=(6.0, 4.5), dpi=100, progress=True, method="auto", **kwargs):
+                  figsize=(6.0, 4.5), dpi=100, progress=True, method="auto", frame="fixed",
+                  **kwargs):
     """Render the frames of :func:`animate` as a list of RGB arrays (all in memory).
 
     For long animations use :func:`iter_frames` (one frame at a time) or :func:`animate`.
@@ -254,7 +370,7 @@ def render_frames(mesh, motion, t_obs, *, kind="snapshot", plane="xy", measured=
     """
     return list(iter_frames(mesh, motion, t_obs, kind=kind, plane=plane, measured=measured,
                             figsize=figsize, dpi=dpi, progress=progress, method=method,
-                            **kwargs))
+                            frame=frame, **kwargs))
 
 
 class _GifStream:
@@ -302,7 +418,8 @@ def _gif_delay(fps):
 
 
 def animate(mesh, motion, t_obs, path, *, kind="snapshot", fps=10, plane="xy", measured=True,
-            figsize=(6.0, 4.5), dpi=100, progress=True, method="auto", **kwargs):
+            figsize=(6.0, 4.5), dpi=100, progress=True, method="auto", frame="fixed",
+            **kwargs):
     r"""Animate the apparent shape (or the camera image) over the observation times.
 
     Parameters
@@ -321,10 +438,14 @@ def animate(mesh, motion, t_obs, path, *, kind="snapshot", fps=10, plane="xy", m
     fps : float
         Frames per second, > 0; at most 50 for a GIF (its delays are whole hundredths of
         a second).
-    plane : {"xy", "xz", "yz"}
+    plane : {"xy", "xz", "yz", "auto"}
     measured : bool
     figsize, dpi
-        Frame size.
+        Frame size: ``figsize * dpi`` pixels exactly.
+    frame : {"fixed", "follow"}
+        ``"fixed"``: the axes (or the camera's view direction and field of view) stay
+        fixed over the whole animation; ``"follow"``: every frame is centred on the body
+        (the camera turns to it), at one fixed scale.
     progress : bool
         Show a tqdm progress bar.
     method : {"auto", "exact", "solve"}
@@ -364,8 +485,10 @@ def animate(mesh, motion, t_obs, path, *, kind="snapshot", fps=10, plane="xy", m
     fps = float(fps)
     if not (np.isfinite(fps) and fps > 0):
         raise ValueError(f"fps: must be > 0; got {fps!r}")
-    if plane not in _PLANES:
-        raise ValueError(f"plane: must be 'xy', 'xz' or 'yz'; got {plane!r}")
+    if plane not in (*_PLANES, "auto"):
+        raise ValueError(f"plane: must be 'xy', 'xz', 'yz' or 'auto'; got {plane!r}")
+    if frame not in FRAMES:
+        raise ValueError(f"frame: must be one of {FRAMES}; got {frame!r}")
     if suffix == ".gif":
         delay = _gif_delay(fps)
     else:
@@ -377,7 +500,8 @@ def animate(mesh, motion, t_obs, path, *, kind="snapshot", fps=10, plane="xy", m
                 "extra), or save as .gif"
             ) from None
     frames = iter_frames(mesh, motion, t_obs, kind=kind, plane=plane, measured=measured,
-                         figsize=figsize, dpi=dpi, progress=progress, method=method, **kwargs)
+                         figsize=figsize, dpi=dpi, progress=progress, method=method,
+                         frame=frame, **kwargs)
     first = next(frames)                 # check everything before creating the file
     path.parent.mkdir(parents=True, exist_ok=True)
     if suffix == ".gif":
