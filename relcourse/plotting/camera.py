@@ -319,7 +319,7 @@ def _title(img):
     return f"Camera, {fmt_time(img.t_obs)} ({_WHAT[img.effects]})"
 
 
-def _colour_scale(img, colour, doppler, emission, lambda_source):
+def _colour_scale(img, colour, doppler, emission, lambda_source, limits=None):
     """What the image's colours mean: a dict with ``kind`` ("false", "wavelength", "note",
     "none"), the false-colour ``rgb`` (or None: draw ``img.rgb``) and the scale's data."""
     from ..optics import VISIBLE_NM
@@ -329,7 +329,8 @@ def _colour_scale(img, colour, doppler, emission, lambda_source):
     d = np.asarray(img.image.doppler, dtype=float)[hit]
     d = d[np.isfinite(d) & (d > 0)]
     if colour == "false":
-        rgb_hit, lim = doppler_false_rgb(np.asarray(img.image.doppler, dtype=float)[hit])
+        rgb_hit, lim = doppler_false_rgb(np.asarray(img.image.doppler, dtype=float)[hit],
+                                         limits=limits)
         rgb = np.array(img.rgb, dtype=float, copy=True)
         rgb[hit] = rgb_hit
         return {"kind": "false", "rgb": rgb, "limits": lim,
@@ -443,7 +444,7 @@ def camera_view(mesh, motion, t_obs, *, projection="angular", direction=None, up
                 silhouette=False, backend="matplotlib", method="auto", ax=None, fig=None,
                 title=None, texture=None, effects=None, emission=None, size=(256, 256),
                 supersample=1, exposure=None, camera_velocity=(0.0, 0.0, 0.0),
-                colour="physical", colorbar=None):
+                colour="physical", colorbar=None, doppler_range=None):
     r"""Draw the observer's camera image (see :func:`camera_image` for the parameters).
 
     .. math:: \text{pixel} \mapsto \text{its past light ray} \mapsto \text{first body point}
@@ -473,6 +474,9 @@ camera_velocity
         physical images (a bar of received wavelength in nm, the image's range marked,
         when the body emits one wavelength ``lambda_source``; otherwise a note with the
         range of :math:`D`).
+    doppler_range : (float, float), optional
+        ``colour="false"``: the colour scale's range of D (default: symmetric about 1 on
+        a log scale, covering the image); an animation passes one range for every frame.
 
     Returns
     -------
@@ -509,7 +513,7 @@ camera_velocity
     if title is None:
         title = _title(img) if colour == "physical" else _title(img).replace(
             _WHAT[img.effects], "false colour: Doppler factor D")
-    scale = _colour_scale(img, colour, doppler, emission, lambda_source)
+    scale = _colour_scale(img, colour, doppler, emission, lambda_source, doppler_range)
     if colorbar is None:
         colorbar = scale["kind"] != "none"
     shown = img if scale["rgb"] is None else replace(img, rgb=scale["rgb"])
