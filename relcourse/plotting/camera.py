@@ -28,7 +28,7 @@ import numpy as np
 
 from ..errors import as_vector3, check_finite
 from ._common import as_body, new_axes, new_figure
-from ._style import COLORS, fmt_num, fmt_time
+from ._style import COLORS, fmt_num, fmt_time, legend_outside
 
 _PROJECTIONS = ("angular", "pinhole")
 #: How :func:`camera_view` shows the received light.
@@ -539,14 +539,17 @@ camera_velocity
         c = img.circle
         ax.plot(c[:, 0], c[:, 1], "--", color=COLORS["circle"], lw=1.2,
                 label=f"fitted circle, radius {np.degrees(img.circle_fit[1]):.3g} deg")
-        ax.legend(fontsize="small", loc="upper right")
+        legend_outside(ax, "below")
     ax.plot([0], [0], "+", color="white", ms=10)    # the view axis
     x0, x1, y0, y1 = img.extent
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
     ax.set_aspect("equal")
-    ax.set_xlabel(img.xlabel)
-    ax.set_ylabel(img.ylabel)
+    # panels of a shared grid (relcourse.plotting.panel_grid) label only the outer axes
+    if ax.xaxis.get_tick_params().get("labelbottom", True):
+        ax.set_xlabel(img.xlabel)
+    if ax.yaxis.get_tick_params().get("labelleft", True):
+        ax.set_ylabel(img.ylabel)
     ax.set_title(title, fontsize="medium")
     return f
 
