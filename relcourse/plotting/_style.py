@@ -226,7 +226,7 @@ def panel_grid(n, *, cols=None, aspect=1.0, target="book", panel_px=None, right_
     >>> from relcourse.plotting import panel_grid
     >>> fig, axes = panel_grid(5)
     >>> len(axes), [round(v) for v in fig.get_size_inches() * fig.dpi]   # 3 rows of 2
-    (5, [886, 1318])
+    (5, [886, 1453])
     """
     from matplotlib.figure import Figure
 
@@ -240,8 +240,9 @@ def panel_grid(n, *, cols=None, aspect=1.0, target="book", panel_px=None, right_
     scale = _FONT_PT[target] / 10.0 * dpi / DPI       # margins follow the font size in px
     gap_x = (14 if sharey else 80) * scale
     width = 78 * scale + cols * w + (cols - 1) * gap_x + 16 * scale + right_px
-    height = (title_px + 40 * scale) + rows * h + (rows - 1) * (40 if sharex else 75) * scale \
-        + 60 * scale
+    # per row: room for tick labels / axis titles and a one-line legend below the panel
+    height = (title_px + 40 * scale) + rows * (h + 45 * scale) \
+        + (rows - 1) * (40 if sharex else 75) * scale + 60 * scale
     fig = Figure(figsize=(width / dpi, height / dpi), dpi=dpi, layout="constrained")
     fig.get_layout_engine().set(w_pad=4 / dpi, h_pad=4 / dpi, wspace=0.0, hspace=0.0)
     kw = {} if projection is None else {"projection": projection}
