@@ -322,7 +322,9 @@ def fit_to_content(fig, pad_px=8, max_px=None):
             need_w = min(need_w, max_px / fig.dpi)
         if need_w <= w + 1e-3 and need_h <= h + 1e-3:
             break
-        fig.set_size_inches(need_w, need_h)
+        # whole pixels, so that the saved image is exactly the figure's size
+        fig.set_size_inches(math.ceil(need_w * fig.dpi - 1e-6) / fig.dpi,
+                            math.ceil(need_h * fig.dpi - 1e-6) / fig.dpi)
     return fig
 
 
