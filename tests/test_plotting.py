@@ -90,8 +90,19 @@ def test_lightcone_events_lie_on_the_drawn_cone(motion):
     # and the drawn cone surface is that cone, apex at the observation event
     cone = _trace(fig, "past light cone")
     X, Y, Z = (np.asarray(a, dtype=float) for a in (cone.x, cone.y, cone.z))
-    np.testing.assert_allclose(Z, t_obs - np.hypot(X, Y), atol=1e-12)
-    assert Z.max() == pytest.approx(t_obs)
+    if X.ndim == 1:
+        X, Y = np.meshgrid(X, Y)
+    drawn = np.isfinite(Z)
+    np.testing.assert_allclose(Z[drawn], t_obs - np.hypot(X, Y)[drawn], atol=1e-12)
+    assert np.nanmax(Z) == pytest.approx(t_obs)
+    # left out only below the diagram's time range
+    assert np.all(t_obs - np.hypot(X, Y)[~drawn] < fig.layout.scene.zaxis.range[0])
+    # and at equal scale: the aspect ratio is proportional to the axis ranges
+    sc = fig.layout.scene
+    spans = [np.diff(a.range)[0] for a in (sc.xaxis, sc.yaxis, sc.zaxis)]
+    ratios = [sc.aspectratio.x, sc.aspectratio.y, sc.aspectratio.z]
+    np.testing.assert_allclose(np.array(ratios) / np.array(spans),
+                               ratios[0] / spans[0], rtol=1e-9)
     # the events are on the worldlines: x(t_em) of the motion
     np.testing.assert_allclose(
         np.column_stack([x, y]), motion.position(body.vertices, t)[:, :2], atol=1e-12)
@@ -124,7 +135,7 @@ def test_lightcone_trace_sets_and_born_rigid_horizon():
     alpha, v0, x0 = 0.5, 0.2, 1.0
     m = rc.BornRigid(alpha, v0=v0, x0=[x0, 0, 0])
     fig = rcp.lightcone_diagram(m, shapes.circle(n=12), 0.0)
-    hz = _trace(fig, "Rindler horizon")
+    hz = _trace(fig, "past horizon t + x = t* (sets visibility)")
     X, Z = np.asarray(hz.x, dtype=float), np.asarray(hz.z, dtype=float)
     t_star = x0 - np.sqrt((1 + v0) / (1 - v0)) / alpha      # ERRATA row 53
     np.testing.assert_allclose(Z + X, t_star, atol=1e-12)    # null plane t + x = t*
@@ -200,7 +211,7 @@ def test_snapshot_vertices_equal_rc_apparent():
     mesh = shapes.sphere(radius=1.0, n_theta=8, n_phi=12)
     m = rc.Inertial([0.9, 0.0, 0.0], a=[0.0, 3.0, 0.0])
     times = [-5.0, 0.0, 5.0]
-    fig = rcp.snapshots(mesh, m, times)
+    fig = rcp.snapshots(mesh, m, times, plane=None)         # one 3D scene, every time
     seen = [t for t in fig.data if t.meta["kind"] == "seen"]
     meas = [t for t in fig.data if t.meta["kind"] == "measured"]
     assert len(seen) == len(meas) == 3
@@ -216,10 +227,56 @@ def test_snapshot_vertices_equal_rc_apparent():
         _, x_ref = inertial_emission_mp([0.9, 0, 0], [0, 3, 0], mesh.vertices[k], 5.0)
         np.testing.assert_allclose([seen[2].x[k], seen[2].y[k], seen[2].z[k]], x_ref,
                                    atol=1e-12)
-    # one length scale for all panels
-    spans = [np.diff(fig.layout[f"scene{'' if k == 0 else k + 1}"].xaxis.range)[0]
-             for k in range(3)]
-    assert max(spans) == pytest.approx(min(spans))
+    # one scene whose ranges hold every body, and a label per time
+    assert sum(1 for k in fig.layout if k.startswith("scene")) == 1
+    labels = [t.text[0] for t in fig.data if t.meta["kind"] == "label"]
+    assert labels == ["t_obs = -5 s", "t_obs = 0 s", "t_obs = 5 s"]
+    for ax, col in ((fig.layout.scene.xaxis, 0), (fig.layout.scene.yaxis, 1)):
+        for tr in seen:
+            v = np.asarray(tr.x if col == 0 else tr.y, dtype=float)
+            assert ax.range[0] <= v.min() and v.max() <= ax.range[1]
+
+
+def test_snapshots_2d_strip_has_fixed_equal_axes_and_the_outline_of_the_projection():
+    mesh = shapes.sphere(radius=1.0, n_theta=16, n_phi=32)
+    m = rc.Inertial([0.8, 0.0, 0.0], a=[0.0, 3.0, 0.0])
+    times = [-4.0, 0.0, 4.0]
+    fig = rcp.snapshots(mesh, m, times)
+    assert fig.layout.meta["plane"] == "xy"         # the plane of the motion and the sight line
+    axes = [fig.layout[f"xaxis{'' if k == 0 else k + 1}"] for k in range(3)]
+    yaxes = [fig.layout[f"yaxis{'' if k == 0 else k + 1}"] for k in range(3)]
+    assert all(a.range == axes[0].range for a in axes)           # fixed across the strip
+    assert all(a.range == yaxes[0].range for a in yaxes)
+    # equal scale: data units per pixel equal in x and y (the domains are in pixels)
+    w = fig.layout.width - fig.layout.margin.l - fig.layout.margin.r
+    h = fig.layout.height - fig.layout.margin.t - fig.layout.margin.b
+    for xa, ya in zip(axes, yaxes, strict=True):
+        px_x = (xa.domain[1] - xa.domain[0]) * w
+        px_y = (ya.domain[1] - ya.domain[0]) * h
+        assert px_x >= 350
+        ux = (xa.range[1] - xa.range[0]) / px_x
+        uy = (ya.range[1] - ya.range[0]) / px_y
+        assert ux == pytest.approx(uy, rel=0.01)
+    seen = [t for t in fig.data if t.meta["kind"] == "seen"]
+    for tr, t in zip(seen, times, strict=True):
+        v = rc.apparent(mesh, m, t).vertices[:, :2]
+        x, y = np.asarray(tr.x, dtype=float), np.asarray(tr.y, dtype=float)
+        ok = np.isfinite(x)
+        # the outline reaches the extremes of the projected apparent vertices ...
+        np.testing.assert_allclose([x[ok].min(), x[ok].max(), y[ok].min(), y[ok].max()],
+                                   [v[:, 0].min(), v[:, 0].max(), v[:, 1].min(),
+                                    v[:, 1].max()], atol=1e-12)
+        # ... and every outline point is a projected apparent vertex
+        d = np.min(np.hypot(x[ok, None] - v[None, :, 0], y[ok, None] - v[None, :, 1]), axis=1)
+        assert d.max() < 1e-12
+
+
+def test_snapshots_view_plane_follows_the_motion():
+    cow_like = shapes.Mesh(shapes.cube(1.0).vertices * [2.0, 0.6, 1.0], shapes.cube(1.0).faces)
+    down = rc.Inertial([0.0, 0.0, -0.95])
+    assert rcp.snapshots(cow_like, down, [0.0]).layout.meta["plane"] == "xz"
+    side = rc.Inertial([0.0, 0.9, 0.0], a=[0.0, 0.0, 5.0])
+    assert rcp.snapshots(cow_like, side, [0.0]).layout.meta["plane"] == "yz"
 
 
 def test_snapshots_plane_view_of_a_line_fig12():
@@ -240,7 +297,7 @@ def test_snapshots_plane_view_of_a_line_fig12():
 def test_snapshots_invisible_vertices_are_dropped():
     m = rc.BornRigid(0.5)
     mesh = shapes.sphere(radius=1.0, n_theta=6, n_phi=8)
-    fig = rcp.snapshots(mesh, m, [-3.0, 1.0], measured=False)
+    fig = rcp.snapshots(mesh, m, [-3.0, 1.0], measured=False, plane=None)
     seen = [t for t in fig.data if t.meta["kind"] == "seen"]
     assert len(seen[0].x) == 0                    # before the horizon: nothing
     am = rc.apparent(mesh, m, 1.0)
@@ -548,3 +605,156 @@ def test_notebook_setup_shows_plain_figures_as_png_in_a_kernel(tmp_path, monkeyp
     fig_out = out.cells[1].outputs
     assert len(fig_out) == 1 and "image/png" in fig_out[0]["data"]   # shown once, as PNG
     assert out.cells[2].outputs[0]["text"].strip() == "False"        # pyplot never loaded
+
+
+# --------------------------------------------------------------------------- equal scale
+def _units_per_px(ax):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    FigureCanvasAgg(ax.figure).draw()
+    bb = ax.get_window_extent()
+    (x0, x1), (t0, t1) = ax.get_xlim(), ax.get_ylim()
+    return (x1 - x0) / bb.width, (t1 - t0) / bb.height
+
+
+@pytest.mark.parametrize("kw", [
+    {"t_obs": [2.0, 4.0]},                                         # notebook 01
+    {"t_obs": [1.0], "t_range": (-4.0, 6.0), "x_range": (-1.0, 12.0)},
+])
+def test_minkowski_is_at_equal_scale_and_no_sliver(kw):
+    fig = rcp.minkowski_diagram(rc.Inertial([0.9, 0, 0]), [[0, 0, 0]], **kw)
+    ax = fig.axes[0]
+    ux, ut = _units_per_px(ax)
+    assert ux == pytest.approx(ut, rel=0.01)          # light lines at 45 degrees
+    bb = ax.get_window_extent()
+    assert bb.width >= 350 and bb.height >= 230
+    # the legend lies outside the data area
+    lb = ax.get_legend().get_window_extent()
+    assert lb.x0 >= bb.x1 or lb.y1 <= bb.y0
+
+
+def test_minkowski_horizons_are_named_and_placed_correctly():
+    alpha, v0, x0 = 0.8, 0.4, 1.5
+    m = rc.BornRigid(alpha, v0=v0, x0=[x0, 0, 0])
+    g = 1 / np.sqrt(1 - v0**2)
+    t_p, x_p = -g * v0 / alpha, x0 - g / alpha                     # the pivot, by hand
+    fig = rcp.minkowski_diagram(m, [[0, 0, 0], [1.0, 0, 0]], t_obs=[1.0], t_range=(-4, 4))
+    ax = fig.axes[0]
+    fut = next(ln for ln in ax.lines if ln.get_label().startswith("future horizon"))
+    past = next(ln for ln in ax.lines if ln.get_label().startswith("past horizon"))
+    xf, tf = fut.get_xdata(), fut.get_ydata()
+    np.testing.assert_allclose(tf - t_p, xf - x_p, atol=1e-12)      # t - t_P = x - x_P
+    xq, tq = past.get_xdata(), past.get_ydata()
+    np.testing.assert_allclose(tq + xq, t_p + x_p, atol=1e-12)      # t + x = t*
+    assert np.all(xq >= x_p)                 # the asymptote of the worldlines (x > x_P)
+    # the body's worldlines approach the future horizon as t grows and the past one as
+    # t falls: the gap shrinks (here for the reference point, sampled by hand)
+    for t_far, horizon_x in ((30.0, x_p + (30.0 - t_p)), (-30.0, x_p - (-30.0 - t_p))):
+        x_far = float(m.position([0, 0, 0], t_far)[0])
+        assert 0 < x_far - horizon_x < 0.1
+    # the past horizon sets visibility: nothing is seen before t* = t_P + x_P
+    star = next(ln for ln in ax.lines if ln.get_label().startswith("visibility threshold"))
+    assert star.get_ydata()[0] == pytest.approx(t_p + x_p)
+    assert float(m.first_visible([0, 0, 0])) == pytest.approx(t_p + x_p)
+    assert f"{t_p + x_p:.3g}" in past.get_label()
+
+
+def _crossing(motion, p, x0, t0, slope):
+    """The lab time where the line t = t0 + slope (x - x0) meets point p's worldline."""
+    tt = np.linspace(t0 - 20, t0 + 20, 400001)
+    g = tt - t0 - slope * (motion.position(p, tt)[:, 0] - x0)
+    k = int(np.nonzero(np.diff(np.sign(g)))[0][0])
+    return tt[k] - g[k] * (tt[k + 1] - tt[k]) / (g[k + 1] - g[k])
+
+
+def test_born_rigid_simultaneity_lines_are_rest_frames_of_every_point():
+    m = rc.BornRigid(0.5)
+    pts = [[0, 0, 0], [1.0, 0, 0], [2.0, 0, 0]]
+    fig = rcp.minkowski_diagram(m, pts, t_range=(0.0, 6.0), apparent=False, cones=False)
+    lines = [ln for ln in fig.axes[0].lines
+             if ln.get_color() == "#999999" and len(ln.get_xdata()) == 2]
+    assert len(lines) == 3
+    for ln in lines:
+        (xa, xb), (ta, tb) = ln.get_xdata(), ln.get_ydata()
+        assert (xa, ta) == pytest.approx(m.pivot[::-1])             # through the pivot
+        slope = (tb - ta) / (xb - xa)
+        for p in pts:                 # every point crossed has dx/dt = slope: one frame
+            t = _crossing(m, p, xa, ta, slope)
+            assert float(m.velocity(p, t)[0]) == pytest.approx(slope, abs=1e-6)
+
+
+def test_bell_simultaneity_shows_the_ships_not_at_rest_together():
+    ships = rc.EqualAcceleration(0.5)
+    ends = [[0, 0, 0], [1.0, 0, 0]]
+    fig = rcp.minkowski_diagram(ships, ends, t_range=(0.0, 6.0), apparent=False,
+                                cones=False)
+    lines = [ln for ln in fig.axes[0].lines
+             if ln.get_label() == "simultaneous for the rear ship"
+             or (ln.get_color() == "#999999" and len(ln.get_xdata()) == 2)]
+    assert len(lines) == 3
+    for ln in lines:
+        (xa, xb), (ta, tb) = ln.get_xdata(), ln.get_ydata()
+        v_rear = float(ships.velocity(ends[0], ta)[0])
+        assert (tb - ta) / (xb - xa) == pytest.approx(v_rear)      # the rear's frame
+        assert float(ships.position(ends[1], tb)[0]) == pytest.approx(xb, abs=1e-3)
+        assert float(ships.velocity(ends[1], tb)[0]) > v_rear + 1e-3   # front moves faster
+
+
+def test_apparent_speed_divergence_uses_a_stated_symlog_axis_fig24():
+    m = rc.BornRigid(0.5)                       # fig. 24: seen coming out of its horizon
+    t = np.linspace(-1.9, 6.0, 200)
+    fig = rcp.apparent_speed_curve(m, [0, 0, 0], t, component="x")
+    ax = fig.axes[0]
+    assert ax.get_yscale() == "symlog" and "log beyond" in ax.get_ylabel()
+    v = ax.lines[0].get_ydata()
+    # eq. (39) by hand: d/dt [t^2 a / (2 + 2 t a)] = a t (2 + a t) / (2 (1 + a t)^2)
+    a = 0.5
+    np.testing.assert_allclose(v, a * t * (2 + a * t) / (2 * (1 + a * t) ** 2), rtol=1e-7,
+                               atol=1e-9)
+    assert v.min() < -100                      # the divergence at the horizon ...
+    lo, hi = ax.get_ylim()
+    assert lo <= v.min() and hi >= 1.0         # ... and the part near c both on the axis
+    # a bounded curve (fig. 20) stays linear
+    lin = rcp.apparent_speed_curve(rc.Inertial([0.9, 0, 0]), [0, 0, 0],
+                                   np.linspace(-5, 5, 81), component="x")
+    assert lin.axes[0].get_yscale() == "linear"
+
+
+def test_snapshot_drawer_follow_keeps_the_body_centred_at_one_scale():
+    from matplotlib.figure import Figure
+
+    mesh = shapes.sphere(radius=1.0, n_theta=8, n_phi=12)
+    m = rc.Inertial([0.9, 0.0, 0.0], a=[0.0, 4.0, 0.0])
+    times = np.linspace(-20.0, 20.0, 7)
+    draw = rcp.snapshot_drawer(mesh, m, times, plane="xy", frame="follow")
+    widths = set()
+    for k, t in enumerate(times):
+        ax = Figure().subplots()
+        draw(ax, k)
+        (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+        widths.add((round(x1 - x0, 9), round(y1 - y0, 9)))
+        v = rc.apparent(mesh, m, t).vertices
+        assert x0 < v[:, 0].min() and v[:, 0].max() < x1      # in view
+        c = 0.5 * (min(v[:, 0].min(), m.position(mesh.vertices, t)[:, 0].min())
+                   + max(v[:, 0].max(), m.position(mesh.vertices, t)[:, 0].max()))
+        assert 0.5 * (x0 + x1) == pytest.approx(c)             # centred on the body
+    assert len(widths) == 1                                    # one scale for the film
+    with pytest.raises(ValueError, match="frame"):
+        rcp.snapshot_drawer(mesh, m, times, frame="zoom")
+
+
+def test_camera_animation_before_the_horizon_draws_an_explained_empty_sky():
+    from matplotlib.figure import Figure
+
+    from relcourse.plotting import animation
+
+    sphere = shapes.sphere(radius=0.5, n_theta=8, n_phi=12)
+    m = rc.BornRigid(0.5, x0=[0.0, 3.0, 0.0])
+    times = np.array([-3.0, 1.0])
+    draw = animation._camera_drawer(sphere, m, times, "auto", {"size": (32, 32)})
+    ax = Figure().subplots()
+    draw(ax, 0)
+    assert not ax.images and "nothing visible yet" in ax.texts[0].get_text()
+    ax = Figure().subplots()
+    draw(ax, 1)
+    assert len(ax.images) == 1

@@ -14,6 +14,7 @@ __all__ = [
     "lightcone_diagram",
     "minkowski_diagram",
     "notebook_setup",
+    "panel_grid",
     "render_frames",
     "snapshot_drawer",
     "snapshots",
@@ -21,6 +22,7 @@ __all__ = [
     "wavelength_curve",
 ]
 
+from ._style import panel_grid
 from .animation import animate, iter_frames, render_frames, snapshot_drawer
 from .camera import camera_frames, camera_image, camera_view
 from .curves import apparent_length_curve, apparent_speed_curve, wavelength_curve
