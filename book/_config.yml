@@ -55,6 +55,9 @@ sphinx:
     # loaded by the pages that hold a plotly figure; the figures carry no copy of it.
     # Set true to list it in html_js_files, i.e. load it on every page.
     relcourse_plotly_js_everywhere: false
+    # Every exercise solution is a collapsed dropdown (the notebooks' solution-start
+    # cells carry no :class: dropdown; see tools/format_notebooks.py).
+    relcourse_fold_solutions: true
     # The plotly mimetype bundle is for JupyterLab; the book uses the text/html one.
     suppress_warnings: [mystnb.unknown_mime_type, myst.domains]
     nb_execution_raise_on_error: true

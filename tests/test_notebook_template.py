@@ -9,28 +9,41 @@ runs them):
 - the first code cell sits under "Imports", holds the imports and calls
   ``notebook_setup()``; no other code cell imports anything;
 - at least three exercises, each a MyST ``{exercise}`` with a ``:label:``, followed by a code
-  cell tagged ``answer``, then ``{solution-start} <label>`` with ``:class: dropdown``, at least
-  one solution code cell and ``{solution-end}``; at least one exercise auto-checked with
-  ``rc.exercises.check``; a sealed token used in an answer cell is also checked by the
-  exercise's solution (so CI proves the token right);
+  cell tagged ``answer``, then ``{solution-start} <label>``, at least one solution code cell
+  and ``{solution-end}``; at least one exercise auto-checked with ``rc.exercises.check``; a
+  sealed token used in an answer cell is also checked by the exercise's solution (so CI
+  proves the token right);
+- the exercise format of ``tools/format_notebooks.py`` (what makes the exercises render in
+  JupyterLab with jupyterlab-myst and in the book): every exercise/solution directive alone
+  in its markdown cell; ``solution-start`` without the ``dropdown`` class; every solution
+  cell folded (``jupyter.source_hidden``, and ``outputs_hidden`` for code) and starting
+  with the ``Worked solution`` label line, no other cell folded; no nbval comment marker in
+  any cell (they are tags); the tool leaves every notebook unchanged (``--check``);
 - no cell outside a solution uses a name that only a solution defines (the student version,
   with the solutions removed, still runs);
-- outputs stored only for ``# NBVAL_CHECK_OUTPUT`` cells (and such cells do have them), no
-  widget state, widget cells marked ``# NBVAL_IGNORE_OUTPUT``, file under 1 MB;
+- outputs stored only for cells tagged ``nbval-check-output`` (and such cells do have
+  them), no widget state, widget cells tagged ``nbval-ignore-output``, file under 1 MB;
 - across notebooks: exercise labels unique, and no function or class defined in two notebooks.
+
+The tools themselves are tested at the end: the format tool on the old format (comment
+markers, ``:class: dropdown``, directives sharing cells), with nbval's own marker parser as
+the judge that the same cells are checked; ``strip_outputs`` on the new metadata.
 
 The template itself is a complete, passing notebook, so it is checked like the others.
 """
 
 import ast
 import builtins
+import copy
+import doctest
 import re
 import sys
-from collections import Counter
+from collections import Counter, defaultdict
 from pathlib import Path
 
 import nbformat
 import pytest
+from nbval.plugin import find_comment_markers, find_metadata_tags
 
 ROOT = Path(__file__).resolve().parents[1]
 NB_DIR = ROOT / "notebooks"
@@ -38,6 +51,8 @@ NOTEBOOKS = sorted(NB_DIR.glob("*.ipynb"))
 IDS = [p.name for p in NOTEBOOKS]
 
 sys.path.insert(0, str(ROOT / "tools"))
+import format_notebooks  # noqa: E402
+from format_notebooks import FormatError, format_notebook, solution_label  # noqa: E402
 from strip_outputs import is_checked, strip_notebook  # noqa: E402
 
 REQUIRED = [  # (name, regex on the level-2 heading), in order
@@ -50,6 +65,8 @@ REQUIRED = [  # (name, regex on the level-2 heading), in order
     ("References", r"(resources and )?references"),
 ]
 DROPDOWN = re.compile(r"^\s*:class:\s*.*\bdropdown\b")
+FOLDED_CODE = {"source_hidden": True, "outputs_hidden": True}
+FOLDED_MARKDOWN = {"source_hidden": True}
 TOKEN = re.compile(r"""["'](rc1:[A-Za-z0-9_-]+)["']""")
 MAX_BYTES = 1_000_000
 
@@ -120,7 +137,8 @@ DIRECTIVE = re.compile(r"^\s*(?P<fence>`{3,}|:{3,})\{(?P<name>exercise(?:-start|
 
 
 def _events(nb):
-    """The notebook as a stream: ("code", i, tags) and (directive, i, arg, block lines)."""
+    """The notebook as a stream: ("code", i, tags), ("markdown", i) for a markdown cell
+    without a directive, and (directive, i, arg, block lines)."""
     out = []
     for i, cell in enumerate(nb.cells):
         if cell.cell_type == "code":
@@ -129,6 +147,9 @@ def _events(nb):
         if cell.cell_type != "markdown":
             continue
         lines = _src(cell).splitlines()
+        if not any(DIRECTIVE.match(line) for line in lines):
+            out.append(("markdown", i, None, None))
+            continue
         for k, line in enumerate(lines):
             m = DIRECTIVE.match(line)
             if not m:
@@ -145,16 +166,20 @@ def _events(nb):
 def _exercises(nb):
     """Parse the exercise blocks: a list of dicts, or raise AssertionError with the reason.
 
-    Grammar, over the stream of code cells and directives: exercise (or exercise-start ...
-    exercise-end), a code cell tagged ``answer``, ``solution-start <label>`` with
-    ``:class: dropdown``, at least one code cell, ``solution-end``. Text may share a cell
-    with a directive (``relcourse assign`` keeps text outside the solution).
+    Grammar, over the stream of cells and directives: exercise (or exercise-start ...
+    exercise-end), a code cell tagged ``answer``, ``solution-start <label>``, code and
+    markdown cells with at least one code cell, ``solution-end``. (This parser also reads
+    text sharing a cell with a directive, as ``relcourse assign`` does; the format test
+    then rejects it.)
     """
-    ev = _events(nb)
+    ev = [e for e in _events(nb)]
     found = []
     k = 0
     while k < len(ev):
         kind, i, _, block = ev[k]
+        if kind == "markdown":
+            k += 1
+            continue
         assert kind not in ("solution-start", "solution-end", "exercise-end"), (
             f"cell {i}: {kind} without an exercise before it"
         )
@@ -171,26 +196,23 @@ def _exercises(nb):
                 k += 1
             assert k < len(ev), f"{label}: exercise-start without exercise-end"
             k += 1
-        ok = k < len(ev) and ev[k][0] == "code" and "answer" in ev[k][2]
+        ok = k < len(ev) and ev[k][0] == "code" and "answer" in (ev[k][2] or ())
         assert ok, f"{label}: the next cell after the exercise must be a code cell tagged 'answer'"
         answer = ev[k][1]
         k += 1
         ok = k < len(ev) and ev[k][0] == "solution-start" and ev[k][2] == label
         assert ok, f"{label}: expected {{solution-start}} {label} right after the answer cell"
-        assert any(DROPDOWN.match(ln) for ln in ev[k][3]), (
-            f"{label}: solution-start needs :class: dropdown"
-        )
-        start = ev[k][1]
+        start, options = ev[k][1], ev[k][3]
         k += 1
         n_code = 0
         while k < len(ev) and ev[k][0] != "solution-end":
-            assert ev[k][0] == "code", f"{label}: {ev[k][0]} inside the solution"
-            n_code += 1
+            assert ev[k][0] in ("code", "markdown"), f"{label}: {ev[k][0]} inside the solution"
+            n_code += ev[k][0] == "code"
             k += 1
         assert k < len(ev), f"{label}: solution-start without solution-end"
         assert n_code >= 1, f"{label}: no solution code cell"
         found.append({"label": label, "exercise": i, "answer": answer, "start": start,
-                      "end": ev[k][1]})
+                      "end": ev[k][1], "options": options})
         k += 1
     return found
 
@@ -280,6 +302,64 @@ def test_exercises_with_solutions(nb_path):
     assert checked >= 1, f"{nb_path.name}: at least one exercise must use rc.exercises.check"
 
 
+def _folding(cell):
+    return {k: v for k, v in cell.metadata.get("jupyter", {}).items()
+            if k in ("source_hidden", "outputs_hidden")}
+
+
+def test_exercise_format(nb_path):
+    """What jupyterlab-myst and the book need: see tools/format_notebooks.py."""
+    nb = _read(nb_path)
+    ex = _exercises(nb)
+    in_solution = {}
+    for e in ex:
+        assert not any(DROPDOWN.match(ln) for ln in e["options"]), (
+            f"{e['label']}: solution-start with :class: dropdown (a dead chevron in "
+            "JupyterLab; the book folds every solution itself)"
+        )
+        for rank, j in enumerate(range(e["start"] + 1, e["end"])):
+            in_solution[j] = (e["label"], rank == 0)
+    for i, cell in enumerate(nb.cells):
+        where = f"{nb_path.name}, cell {i}"
+        if cell.cell_type == "markdown" and DIRECTIVE.search(_src(cell)):
+            lines = _src(cell).strip("\n").splitlines()
+            m = DIRECTIVE.match(lines[0])
+            assert m, f"{where}: text before the {{exercise}}/{{solution-*}} directive"
+            assert lines[-1].strip() == m.group("fence") and sum(
+                bool(DIRECTIVE.match(ln)) for ln in lines) == 1, (
+                f"{where}: the directive must stand alone in its cell"
+            )
+        if i in in_solution:
+            label, first = in_solution[i]
+            want = FOLDED_CODE if cell.cell_type == "code" else FOLDED_MARKDOWN
+            assert _folding(cell) == want, f"{where} ({label}): solution cell not folded"
+            head = _src(cell).split("\n", 1)[0]
+            assert head == solution_label(cell.cell_type, first), (
+                f"{where} ({label}): the folded bar would show {head!r}, not the label"
+            )
+        else:
+            assert not _folding(cell), f"{where}: folded, but not part of a solution"
+
+
+def test_no_nbval_comment_markers(nb_path):
+    """nbval's markers are cell tags; nbval's own parser finds no comment marker."""
+    nb = _read(nb_path)
+    for i, cell in enumerate(nb.cells):
+        if cell.cell_type == "code":
+            assert not list(find_comment_markers(_src(cell))), (
+                f"{nb_path.name}, cell {i}: an NBVAL comment (run tools/format_notebooks.py)"
+            )
+
+
+def test_format_tool_leaves_notebook_unchanged(nb_path):
+    nb = _read(nb_path)
+    again = format_notebook(copy.deepcopy(nb), name=nb_path.name)
+    assert nbformat.writes(again) == nbformat.writes(nb), (
+        f"{nb_path.name}: not in the exercise format; run tools/format_notebooks.py"
+    )
+    assert format_notebooks.main(["--check", str(nb_path)]) == 0
+
+
 def _names(tree):
     stored, loaded = set(), set()
     for node in ast.walk(tree):
@@ -334,18 +414,18 @@ def test_outputs_widgets_and_size(nb_path):
                 f"{nb_path.name}, cell {i}: saved widget view"
             )
         if is_checked(cell):
-            assert cell.outputs, f"{nb_path.name}, cell {i}: NBVAL_CHECK_OUTPUT without output"
+            assert cell.outputs, f"{nb_path.name}, cell {i}: nbval-check-output without output"
             for out in cell.outputs:
                 assert out.output_type in ("stream", "execute_result"), (
                     f"{nb_path.name}, cell {i}: checked outputs should be text"
                 )
         if re.search(r"\brc\.widgets\.|\bexplore_\w+\(", src):
-            assert "NBVAL_IGNORE_OUTPUT" in src, (
-                f"{nb_path.name}, cell {i}: widget cells need # NBVAL_IGNORE_OUTPUT"
+            assert "nbval-ignore-output" in cell.metadata.get("tags", []), (
+                f"{nb_path.name}, cell {i}: widget cells need the tag nbval-ignore-output"
             )
     stripped = strip_notebook(nbformat.reads(raw.decode("utf-8"), as_version=4))
     assert nbformat.writes(stripped) == nbformat.writes(nb), (
-        f"{nb_path.name}: outputs outside NBVAL_CHECK_OUTPUT cells; run tools/strip_outputs.py"
+        f"{nb_path.name}: outputs outside nbval-check-output cells; run tools/strip_outputs.py"
     )
 
 
@@ -405,26 +485,38 @@ def test_parser_accepts_the_documented_block():
 
 
 def test_strip_outputs_keeps_only_checked_cells():
-    """tools/strip_outputs.py: outputs survive only in # NBVAL_CHECK_OUTPUT cells."""
+    """tools/strip_outputs.py: outputs survive only in checked cells; tags and folding stay."""
     out = nbformat.v4.new_output
-    keep = nbformat.v4.new_code_cell("# NBVAL_CHECK_OUTPUT\nprint(1)", execution_count=4)
+    keep = nbformat.v4.new_code_cell("print(1)", execution_count=4,
+                                     metadata={"tags": ["nbval-check-output"]})
     keep.outputs = [out("stream", name="stdout", text="1\n"),
                     out("display_data", data={"application/vnd.jupyter.widget-view+json": {},
                                               "text/plain": "w"})]
+    legacy = nbformat.v4.new_code_cell("# NBVAL_CHECK_OUTPUT\nprint(3)", execution_count=2)
+    legacy.outputs = [out("stream", name="stdout", text="3\n")]
     drop = nbformat.v4.new_code_cell("x = 2\nx", execution_count=5)
     drop.outputs = [out("execute_result", data={"text/plain": "2"}, execution_count=5)]
     drop.metadata["execution"] = {"iopub.status.busy": "2026-01-01"}
-    widget = nbformat.v4.new_code_cell("# NBVAL_CHECK_OUTPUT\nwidget()", execution_count=6)
+    drop.metadata["collapsed"] = True
+    folded = nbformat.v4.new_code_cell("# Worked solution\ny = 1", execution_count=7,
+                                       metadata={"jupyter": dict(FOLDED_CODE),
+                                                 "tags": ["answer-check"]})
+    folded.outputs = [out("stream", name="stdout", text="y\n")]
+    widget = nbformat.v4.new_code_cell("widget()", execution_count=6,
+                                       metadata={"tags": ["nbval-check-output"]})
     widget.outputs = [out("display_data", data={"application/vnd.jupyter.widget-view+json": {}})]
-    nb = _tiny([keep, drop, widget])
+    nb = _tiny([keep, legacy, drop, folded, widget])
     nb.metadata["widgets"] = {"application/vnd.jupyter.widget-state+json": {}}
     strip_notebook(nb)
     assert "widgets" not in nb.metadata
     assert [o.output_type for o in keep.outputs] == ["stream", "display_data"]
     assert "application/vnd.jupyter.widget-view+json" not in keep.outputs[1].data
     assert keep.execution_count == 4          # nbval needs it for a stored output
+    assert [o.text for o in legacy.outputs] == ["3\n"]  # the marker before formatting
     assert drop.outputs == [] and drop.execution_count is None
-    assert "execution" not in drop.metadata
+    assert "execution" not in drop.metadata and "collapsed" not in drop.metadata
+    assert folded.outputs == []
+    assert folded.metadata == {"jupyter": FOLDED_CODE, "tags": ["answer-check"]}
     assert widget.outputs == [] and widget.execution_count is None
     nbformat.validate(nb)
 
@@ -443,12 +535,140 @@ def test_parser_accepts_text_sharing_a_cell_with_directives():
     assert [e["label"] for e in _exercises(_tiny(cells))] == ["x-ex1", "x-ex2"]
 
 
-def test_parser_rejects_a_solution_without_dropdown():
+# --- tools/format_notebooks.py ----------------------------------------------------------
+
+def _old_format():
+    """A notebook in the format before the tool: markers in comments, directives sharing
+    cells, ``:class: dropdown``, a solution cell whose first line gives the answer away."""
     md, code = nbformat.v4.new_markdown_cell, nbformat.v4.new_code_cell
-    answer = code("x = ...")
-    answer.metadata["tags"] = ["answer"]
-    nb = _tiny([md("```{exercise} T\n:label: x-ex1\n```"), answer,
-                md("```{solution-start} x-ex1\n```"), code("x = 2"),
-                md("```{solution-end}\n```")])
-    with pytest.raises(AssertionError, match="dropdown"):
-        _exercises(nb)
+    answer = code("# your answer\nx = ...\nrc.exercises.check(x, 2)",
+                  metadata={"tags": ["answer"]})
+    answer2 = code("y = ...", metadata={"tags": ["answer"]})
+    return _tiny([
+        md("# T\n\n## Imports"),
+        code("# NBVAL_CHECK_OUTPUT\nprint(1)", execution_count=1,
+             outputs=[nbformat.v4.new_output("stream", name="stdout", text="1\n")]),
+        code("#NBVAL_IGNORE_OUTPUT\nrcw.explore_shape()"),
+        code("x = 1  # NBVAL_CHECK_OUTPUT is only a marker alone on its line"),
+        md("## Exercises\n\nIntro text.\n\n````{exercise} Two\n:label: t-ex1\n"
+           "```python\nexample()\n```\nCompute $2$.\n````"),
+        answer,
+        md("```{solution-start} t-ex1\n:class: dropdown extra\n```"),
+        md("The answer is $x = 2$."),
+        code("x = 2\nrc.exercises.check(x, 2)"),
+        md("```{solution-end}\n```\n```{exercise}\n:label: t-ex2\nMore.\n```"),
+        answer2,
+        md("```{solution-start} t-ex2\n:class: dropdown\n```"),
+        code("# NBVAL_SKIP\ny = 3"),
+        md("```{solution-end}\n```\n\n## Summary"),
+    ])
+
+
+def _nbval_options(nb):
+    """nbval's options for each code cell (its own parsers: tags, then comments)."""
+    out = []
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            opts = defaultdict(bool, find_metadata_tags(cell.metadata))
+            opts.update(dict(find_comment_markers(cell.source)))
+            out.append(dict(opts))
+    return out
+
+
+def test_format_tool_on_the_old_format():
+    old = _old_format()
+    before = _nbval_options(old)
+    nb = format_notebook(copy.deepcopy(old), name="t.ipynb")
+    nbformat.validate(nb)
+    kinds = [(c.cell_type, c.source.split("\n", 1)[0]) for c in nb.cells]
+    assert kinds == [
+        ("markdown", "# T"), ("code", "print(1)"), ("code", "rcw.explore_shape()"),
+        ("code", "x = 1  # NBVAL_CHECK_OUTPUT is only a marker alone on its line"),
+        ("markdown", "## Exercises"), ("markdown", "````{exercise} Two"),
+        ("code", "# your answer"), ("markdown", "```{solution-start} t-ex1"),
+        ("markdown", "% Worked solution"), ("code", "# Worked solution (continued)"),
+        ("markdown", "```{solution-end}"), ("markdown", "```{exercise}"),
+        ("code", "y = ..."), ("markdown", "```{solution-start} t-ex2"),
+        ("code", "# Worked solution"), ("markdown", "```{solution-end}"),
+        ("markdown", "## Summary"),
+    ]
+    assert "Intro text." in nb.cells[4].source and "example()" in nb.cells[5].source
+    assert nb.cells[7].source == "```{solution-start} t-ex1\n:class: extra\n```"
+    assert nb.cells[13].source == "```{solution-start} t-ex2\n```"
+    assert [_folding(c) for c in nb.cells] == [
+        {}, {}, {}, {}, {}, {}, {}, {}, FOLDED_MARKDOWN, FOLDED_CODE, {}, {}, {}, {},
+        FOLDED_CODE, {}, {}]
+    assert nb.cells[1].metadata["tags"] == ["nbval-check-output"]
+    assert nb.cells[1].outputs[0].text == "1\n"         # outputs are the strip tool's
+    assert nb.cells[2].metadata["tags"] == ["nbval-ignore-output"]
+    assert nb.cells[14].metadata["tags"] == ["nbval-skip"]
+    assert nb.cells[6].metadata["tags"] == ["answer"]
+    ids = [c.id for c in nb.cells]
+    assert len(set(ids)) == len(ids)
+    # nbval (its own parser) sees the same options in every code cell as before
+    assert _nbval_options(nb) == before
+    assert [o.get("check") for o in before] == [True, False, None, None, None, None, None]
+    # the template test's parser reads the result, and the format test's rules hold
+    assert [e["label"] for e in _exercises(nb)] == ["t-ex1", "t-ex2"]
+    # idempotent
+    again = format_notebook(copy.deepcopy(nb))
+    assert nbformat.writes(again) == nbformat.writes(nb)
+
+
+def test_format_tool_unfolds_cells_outside_solutions_and_relabels():
+    md, code = nbformat.v4.new_markdown_cell, nbformat.v4.new_code_cell
+    stray = code("# Worked solution\nz = 1", metadata={"jupyter": dict(FOLDED_CODE)})
+    nb = _tiny([
+        stray,
+        md("```{exercise}\n:label: t-ex1\n```"),
+        code("a = ...", metadata={"tags": ["answer"], "jupyter": {"source_hidden": True}}),
+        md("```{solution-start} t-ex1\n```"),
+        code("# Worked solution (continued)\na = 1"),      # moved up: now the first
+        code("a += 1", metadata={"jupyter": {"source_hidden": True, "foo": 1}}),
+        md("```{solution-end}\n```"),
+    ])
+    format_notebook(nb)
+    assert nb.cells[0].source == "z = 1" and _folding(nb.cells[0]) == {}
+    assert nb.cells[2].metadata == {"tags": ["answer"]}
+    assert nb.cells[4].source == "# Worked solution\na = 1"
+    assert nb.cells[5].source == "# Worked solution (continued)\na += 1"
+    assert nb.cells[5].metadata["jupyter"] == {"foo": 1, **FOLDED_CODE}
+
+
+@pytest.mark.parametrize("cells, message", [
+    ([("md", "```{solution-start} a\n```"), ("code", "x = 1")], "has no solution-end"),
+    ([("md", "```{solution-end}\n```")], "solution-end without a solution-start"),
+    ([("md", "```{solution-start} a\n```"), ("md", "```{solution-start} b\n```")],
+     "solution-start inside the solution"),
+    ([("md", "```{solution-start}\n```"), ("md", "```{solution-end}\n```")],
+     "needs the exercise's label"),
+    ([("md", "```{exercise}\n:label: a\nno closing fence")], "never closed"),
+])
+def test_format_tool_rejects_malformed_solutions(cells, message):
+    make = {"md": nbformat.v4.new_markdown_cell, "code": nbformat.v4.new_code_cell}
+    nb = _tiny([make[k](src) for k, src in cells])
+    with pytest.raises(FormatError, match=message) as err:
+        format_notebook(nb, name="bad.ipynb")
+    assert "bad.ipynb, cell" in str(err.value)
+
+
+def test_format_tool_command_line(tmp_path, capsys):
+    path = tmp_path / "old.ipynb"
+    nbformat.write(_old_format(), path)
+    original = path.read_bytes()
+    assert format_notebooks.main(["--check", str(path)]) == 1
+    assert path.read_bytes() == original                    # --check writes nothing
+    assert "not in the exercise format" in capsys.readouterr().out
+    assert format_notebooks.main([str(path)]) == 0
+    assert format_notebooks.main(["--check", str(path)]) == 0
+    bad = tmp_path / "bad.ipynb"
+    nbformat.write(_tiny([nbformat.v4.new_markdown_cell("```{solution-end}\n```")]), bad)
+    before = bad.read_bytes()
+    assert format_notebooks.main([str(bad)]) == 2
+    assert bad.read_bytes() == before
+    assert "bad.ipynb, cell 0" in capsys.readouterr().err
+
+
+def test_format_tool_doctests():
+    result = doctest.testmod(format_notebooks, optionflags=doctest.ELLIPSIS)
+    assert result.attempted >= 5 and result.failed == 0

@@ -1,11 +1,14 @@
 """Strip notebook outputs before committing, keeping only the outputs that nbval checks.
 
-A course notebook is committed *without* outputs, except the code cells marked
-``# NBVAL_CHECK_OUTPUT``: ``pytest --nbval-lax`` compares their stored output with a fresh run,
-so those outputs (key numbers printed with fixed rounding) and their execution counts (nbval
-rejects stored outputs of a cell without one) must be kept. Everything else goes: other cells'
-outputs and execution counts, widget views (even in checked cells), saved widget state
-(``metadata.widgets``) and per-cell execution timing.
+A course notebook is committed *without* outputs, except the code cells tagged
+``nbval-check-output`` (or, before ``tools/format_notebooks.py`` has moved the marker into
+the tags, marked with a ``# NBVAL_CHECK_OUTPUT`` comment): ``pytest --nbval-lax`` compares
+their stored output with a fresh run, so those outputs (key numbers printed with fixed
+rounding) and their execution counts (nbval rejects stored outputs of a cell without one)
+must be kept. Everything else goes: other cells' outputs and execution counts, widget views
+(even in checked cells), saved widget state (``metadata.widgets``), per-cell execution timing
+and the legacy ``collapsed``/``scrolled`` keys. Cell tags and the folding metadata of the
+exercise format (``metadata.jupyter.source_hidden``/``outputs_hidden``) are kept.
 
 Usage::
 
@@ -24,14 +27,22 @@ from pathlib import Path
 import nbformat
 
 MARKER = "NBVAL_CHECK_OUTPUT"
+TAG = "nbval-check-output"
 WIDGET_MIME = "application/vnd.jupyter.widget-view+json"
 _CELL_META_DROP = ("execution", "ExecuteTime", "collapsed", "scrolled")
 _NB_META_DROP = ("widgets",)
 
 
 def is_checked(cell):
-    """True for a code cell whose source holds the ``# NBVAL_CHECK_OUTPUT`` marker."""
-    return cell.get("cell_type") == "code" and MARKER in "".join(cell.get("source", ""))
+    """True for a code cell whose output nbval checks: tagged ``nbval-check-output``, or
+    with a ``# NBVAL_CHECK_OUTPUT`` comment line (the marker before formatting)."""
+    if cell.get("cell_type") != "code":
+        return False
+    if TAG in cell.get("metadata", {}).get("tags", []):
+        return True
+    lines = "".join(cell.get("source", "")).splitlines()
+    return any(ln.strip().startswith("#") and ln.strip().lstrip("#").strip() == MARKER
+               for ln in lines)
 
 
 def _clean_output(out):

@@ -16,6 +16,12 @@
   oldest, so a page with more 3D figures than that would otherwise show its first ones blank.
 - Keeps every page self-contained: a page that would fetch a script, stylesheet or image
   from another machine is a build warning (an error under the strict ``-W`` build).
+- Folds every exercise solution: each sphinx-exercise solution (gated or not) gets the
+  ``dropdown`` class, so sphinx-togglebutton shows it collapsed until clicked. The notebooks
+  leave ``:class: dropdown`` out of ``solution-start`` (in JupyterLab, jupyterlab-myst would
+  draw a chevron that opens nothing; there the solution cells are folded by their
+  ``jupyter.source_hidden`` metadata, see ``tools/format_notebooks.py``). Set
+  ``relcourse_fold_solutions = False`` to show them open.
 - Removes the duplicated inline scripts of sphinx-thebe and sphinx-togglebutton (the second
   ``const THEBE_JS_URL`` is a JavaScript error in the browser).
 - API pages: the directive ``relcourse-exports`` lists the names of ``relcourse.__all__``
@@ -25,7 +31,15 @@
   ending in a backslash continues on the next one.
 """
 
-__all__ = ["LAZY_JS", "PLOTLY_JS", "escape_bars", "external_urls", "plotly_js_source", "setup"]
+__all__ = [
+    "LAZY_JS",
+    "PLOTLY_JS",
+    "escape_bars",
+    "external_urls",
+    "fold_solutions",
+    "plotly_js_source",
+    "setup",
+]
 
 import importlib
 import os
@@ -121,6 +135,27 @@ def _page_checks(app, pagename, templatename, context, doctree):
             "the book must be self-contained (serve the file from _static)",
             location=pagename,
         )
+
+
+def fold_solutions(doctree):
+    """Add the ``dropdown`` class to every solution of ``doctree``; return how many changed.
+
+    Runs on ``doctree-read``, after sphinx-exercise has merged each gated
+    ``solution-start`` ... ``solution-end`` into one solution node.
+    """
+    from sphinx_exercise.nodes import solution_node, solution_start_node
+
+    changed = 0
+    for node in doctree.findall(lambda n: isinstance(n, solution_node | solution_start_node)):
+        if "dropdown" not in node["classes"]:
+            node["classes"].append("dropdown")
+            changed += 1
+    return changed
+
+
+def _fold_solutions(app, doctree):
+    if app.config.relcourse_fold_solutions:
+        fold_solutions(doctree)
 
 
 # ------------------------------------------------------------------ API pages
@@ -264,7 +299,9 @@ def setup(app):
     # Set at load time too: notebook execution starts while the sources are read.
     os.environ["RELCOURSE_BOOK"] = "1"
     app.add_config_value("relcourse_plotly_js_everywhere", False, "html", bool)
+    app.add_config_value("relcourse_fold_solutions", True, "env", bool)
     app.connect("config-inited", _book_mode)
+    app.connect("doctree-read", _fold_solutions)
     app.connect("html-page-context", _page_checks, priority=900)
     app.connect("build-finished", _copy_plotly_js)
     app.setup_extension("sphinx.ext.autodoc")  # for the docstring events below
