@@ -23,7 +23,7 @@ from conftest import require_chromium
 
 import relcourse as rc
 import relcourse.plotting as rcp
-from relcourse import scenes, shapes
+from relcourse import scenes
 from relcourse.plotting._style import MIN_PANEL_PX
 
 OUT = pathlib.Path(__file__).resolve().parent / "artifacts" / "gallery"
@@ -304,7 +304,7 @@ def test_plotly_gallery_figure(make, kaleido_server):
     assert fig.layout.width <= 800
     boxes = _domains(fig)
     assert boxes
-    for kind, x0, x1, y0, y1 in boxes:
+    for kind, x0, x1, _y0, _y1 in boxes:
         assert x1 - x0 >= MIN_PX, f"{make.__name__}: a {kind} panel {x1 - x0:.0f} px wide"
     leg = fig.layout.legend
     twod = [b for b in boxes if b[0] == "2d"]

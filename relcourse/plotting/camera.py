@@ -14,8 +14,8 @@ coordinates :math:`(X/Z, Y/Z)` in units of 1/57.3, i.e. degrees near the centre.
 """
 
 __all__ = [
-    "TEXTURES",
     "COLOURS",
+    "TEXTURES",
     "CameraImage",
     "camera_figure",
     "camera_frames",
