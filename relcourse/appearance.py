@@ -211,7 +211,7 @@ def apparent_position(motion, xp, t_obs, method="auto"):
     -----
     The paper's eq. (10) for inertial motion; for ``beta`` along x and ``a = 0`` it
     reduces to :math:`\beta t_{obs}/(1 + \beta\,\mathrm{sgn}\,t_{obs})` (eq. 24 and
-    ERRATA row 5).
+    erratum 5).
 
     Examples
     --------
@@ -260,8 +260,8 @@ def doppler_factor(motion, xp, t_obs, method="auto"):
 
     Notes
     -----
-    The paper's eqs. (doppler4)-(doppler8), with the emitting point's own clock (ERRATA
-    rows 31-32); eq. (doppler1) on the axis: :math:`D = \sqrt{(1+\beta)/(1-\beta)}`
+    The paper's eqs. (doppler4)-(doppler8), with the emitting point's own clock (errata
+     31-32); eq. (doppler1) on the axis: :math:`D = \sqrt{(1+\beta)/(1-\beta)}`
     approaching.
 
     Examples
@@ -307,7 +307,7 @@ def apparent_separation(motion, xp_a, xp_b, t_obs, method="auto"):
     Notes
     -----
     For a rod along the motion this gives the paper's fig. 11 (stretched while
-    approaching, contracted while receding; eq. 22 with ERRATA row 14).
+    approaching, contracted while receding; eq. 22 with erratum 14).
 
     Examples
     --------

@@ -523,8 +523,8 @@ class BornRigid(_Hyperbolic):
 
     Notes
     -----
-    The paper's eqs. (29)-(36), with eq. (36) as corrected in ERRATA row 43; the length
-    limit is its eq. (48) (ERRATA row 44). The emission time is the closed form of
+    The paper's eqs. (29)-(36), with eq. (36) as corrected in erratum 43; the length
+    limit is its eq. (48) (erratum 44). The emission time is the closed form of
     docs/numerics.md (the emission condition squared twice is a quadratic in the
     light-cone coordinate :math:`w = (x - x_P) + (t - t_P)`; its physical root is the one
     continuous through H = 0), solved in variables scaled by alpha. Every visible result
@@ -532,7 +532,7 @@ class BornRigid(_Hyperbolic):
     fails (the closed form's rounding is eps/alpha, so tiny alpha), the point is
     recomputed by the safeguarded solver on that residual, which tends to the inertial
     result as alpha -> 0. It reduces to the paper's eqs. (37), (40) and (43second)
-    (ERRATA rows 45-56) in their special cases. Not-yet-visible points
+    (errata 45-56) in their special cases. Not-yet-visible points
     (t_obs <= :meth:`first_visible`) get NaN and ``visible`` False. The object is
     immutable (``x0`` is a read-only copy); equal parameters give equal motions.
 
@@ -619,7 +619,7 @@ class BornRigid(_Hyperbolic):
         Notes
         -----
         The paper's "invisibility criterion" -1/alpha after eqs. (40) and (43) for
-        v0 = x0 = 0; ERRATA rows 53 and 66 for the general threshold.
+        v0 = x0 = 0; errata 53 and 66 for the general threshold.
 
         Examples
         --------

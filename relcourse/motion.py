@@ -477,7 +477,7 @@ class Inertial(_Immutable, Motion):
 
     Notes
     -----
-    The paper's Poincare map, eqs. (6) and (extra2), written in lab time (ERRATA row 1).
+    The paper's Poincare map, eqs. (6) and (extra2), written in lab time (erratum 1).
     The second form has no 1/|beta|^2 and is exact for tiny beta. The emission time is
     the paper's eq. (extra1)/(10), solved in the cancellation-free form of
     docs/numerics.md, rescaled where the squares would leave the float64 range. The

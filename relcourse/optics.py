@@ -415,7 +415,7 @@ def received_wavelength(lambda_source, D):
     -----
     :math:`\lambda f = c` in both frames, so :math:`\lambda_r/\lambda_s = f_s/f_r = 1/D`:
     the paper's eqs. (doppler8) and (doppler10), with D from the corrected (doppler7)
-    (ERRATA rows 31-32, 35).
+    (errata 31-32, 35).
 
     Examples
     --------
@@ -453,7 +453,7 @@ def observed_wavelength(motion, xp, t_obs, lambda_source=580.0, method="auto"):
     Notes
     -----
     For the north pole of a unit sphere moving along x from the origin this is the
-    paper's eq. (doppler10) (ERRATA row 35), with the limits
+    paper's eq. (doppler10) (erratum 35), with the limits
     :math:`\lambda_s\sqrt{(1\mp\beta)/(1\pm\beta)}` as :math:`t_{obs}\to\mp\infty`.
 
     Examples
@@ -695,7 +695,7 @@ def aberrate(direction, beta, return_doppler=False):
     :math:`k'^\mu = \omega'(1, \hat{\mathbf r}')` boosted to S. With
     :math:`\hat{\mathbf r}'` the direction from the emitting point to the observer in the
     point's rest frame, :math:`\hat{\mathbf n} = -\mathbf x_{app}/|\mathbf x_{app}|`
-    (ERRATA row 36). In the form used here, :math:`\hat{\mathbf n}\propto
+    (erratum 36). In the form used here, :math:`\hat{\mathbf n}\propto
     \hat{\mathbf n}'_\perp + \gamma(\hat{\mathbf n}'_\parallel + \boldsymbol\beta)`, and
     :math:`1 + \beta\cos` and :math:`\cos + \beta` are formed without cancellation for
     photons running against the boost at |beta| near 1.
@@ -757,7 +757,7 @@ def aberration_cos(cos_theta_s, beta):
 
     Notes
     -----
-    The paper's eq. (doppler14) (ERRATA row 37), with its angle definitions (text before
+    The paper's eq. (doppler14) (erratum 37), with its angle definitions (text before
     it and eq. doppler9). The denominator is formed as
     :math:`(1-\beta) + \beta(1-\cos\theta_s)` to avoid cancellation.
 

@@ -623,7 +623,7 @@ def apparent(mesh, motion, t_obs, method="auto"):
     -----
     The paper's eq. (14) (a sphere) and section 2.4 (meshes) with the apparent map of
     eq. (10); Doppler factors of eqs. (doppler4)-(doppler8) in the corrected form of
-    ERRATA rows 31-32 (the emitting point's own clock).
+    errata 31-32 (the emitting point's own clock).
 
     Examples
     --------

@@ -123,7 +123,7 @@ def fit_circle_on_sky(directions, inside=None):
     -----
     The paper's eq. (cone), :math:`\mathbf x\cdot\hat\varphi/|\mathbf x| = \cos\omega`,
     with the half-angle of the paper's eq. (21) cone being
-    :math:`\arccos(\cos\omega/|\varphi|)` (ERRATA row 12). Angles are computed with
+    :math:`\arccos(\cos\omega/|\varphi|)` (erratum 12). Angles are computed with
     ``atan2``, good to about 1e-16 rad even for tiny circles.
 
     Examples

@@ -310,7 +310,7 @@ def apparent_map_inertial(xp=None, beta=sym.beta, t_obs=sym.t_obs, a=None):
 
     Notes
     -----
-    The paper's eq. (10) with :math:`\boldsymbol\beta = \beta\hat x` (ERRATA rows 1-3): the
+    The paper's eq. (10) with :math:`\boldsymbol\beta = \beta\hat x` (errata 1-3): the
     paper's :math:`\boldsymbol\sigma + \boldsymbol\beta\gamma^2(\Omega +
     \boldsymbol\beta\cdot\boldsymbol\sigma - \sqrt D)`. Nothing is copied from it: the root
     is selected by requiring :math:`t_{em} < t_{obs}`.
@@ -362,7 +362,7 @@ def paper_sphere(r=sym.r, theta=sym.theta, phi=sym.phi):
 
     Notes
     -----
-    The paper's eq. (3); with it the point (pi/2, pi/2) lies on the x-axis (ERRATA row 23).
+    The paper's eq. (3); with it the point (pi/2, pi/2) lies on the x-axis (erratum 23).
 
     Examples
     --------
@@ -404,7 +404,7 @@ def apparent_sphere(beta=sym.beta, t_obs=sym.t_obs, r=sym.r, a=None, theta=sym.t
 
     Notes
     -----
-    The paper's eqs. (14)-(16) (ERRATA rows 8-9), derived from
+    The paper's eqs. (14)-(16) (errata 8-9), derived from
     :func:`apparent_map_inertial` by substitution and simplification of the radicand.
 
     Examples
@@ -433,7 +433,7 @@ def sphere_offset_shift(beta=sym.beta, r=sym.r, a=sym.offset, theta=sym.theta,
     Notes
     -----
     The paper's eq. (17) prints ``+`` before the last :math:`\sqrt{1-\beta^2}\,r`; the
-    correct sign is ``-`` (ERRATA row 10): with it :math:`\Delta x = 0` at a = 0.
+    correct sign is ``-`` (erratum 10): with it :math:`\Delta x = 0` at a = 0.
 
     Examples
     --------
@@ -466,13 +466,13 @@ def apparent_rod(beta=sym.beta, t_obs=sym.t_obs, ell=sym.ell, lam=sym.lam):
     Notes
     -----
     The paper's eq. (22) gives only the ``1 + beta`` branch, valid where the image is at
-    x > 0 (ERRATA row 14): fig. 10 (t_obs < 0) needs the ``1 - beta`` branch. Derived from
+    x > 0 (erratum 14): fig. 10 (t_obs < 0) needs the ``1 - beta`` branch. Derived from
     :func:`apparent_map_inertial`, where the square root is :math:`|q|`.
 
     Examples
     --------
     >>> from relcourse.symbolic import apparent_rod
-    >>> apparent_rod(beta=0.7, t_obs=-10, ell=4, lam=1)[0]    # ERRATA row 14
+    >>> apparent_rod(beta=0.7, t_obs=-10, ell=4, lam=1)[0]    # erratum 14
     -13.8114...
     """
     beta = _check_speed("beta", beta)
@@ -499,7 +499,7 @@ def apparent_vertical_line(beta=sym.beta, t_obs=sym.t_obs, ell=sym.ell, lam=sym.
         \mathbf x(\lambda) = \left(\frac{\beta t_{obs} - \beta\sqrt{t_{obs}^2\beta^2
         + \ell^2\lambda^2(1-\beta^2)}}{1-\beta^2},\ 0,\ \ell\lambda\right)
 
-    The line lies along z; the paper's text calls that coordinate y (ERRATA row 15).
+    The line lies along z; the paper's text calls that coordinate y (erratum 15).
 
     Notes
     -----
@@ -529,14 +529,14 @@ def vertical_line_asymptotes(beta=sym.beta, t_obs=sym.t_obs, z=sym.z):
     -----
     Computed as limits of :func:`apparent_vertical_line` (slope :math:`\lim x/z`, then the
     intercept). The paper's asymptotes :math:`\pm\beta z/\sqrt{1-\beta^2}` omit the centre
-    offset :math:`\beta\gamma^2 t_{obs}` (ERRATA rows 16-17); they pass through the origin
+    offset :math:`\beta\gamma^2 t_{obs}` (errata 16-17); they pass through the origin
     only at :math:`t_{obs} = 0`.
 
     Examples
     --------
     >>> from relcourse.symbolic import vertical_line_asymptotes
     >>> import sympy as sp
-    >>> vertical_line_asymptotes(beta=sp.Rational(3, 5), t_obs=5)   # ERRATA row 17: 4.6875
+    >>> vertical_line_asymptotes(beta=sp.Rational(3, 5), t_obs=5)   # erratum 17: 4.6875
     (75/16 - 3*z/4, 3*z/4 + 75/16)
     """
     beta = _check_speed("beta", beta)
@@ -577,7 +577,7 @@ def induced_metric(X, u, v, simplify=True):
 
     Notes
     -----
-    The paper's eqs. (newMetric) and (26) (ERRATA row 21).
+    The paper's eqs. (newMetric) and (26) (erratum 21).
 
     Examples
     --------
@@ -618,7 +618,7 @@ def gaussian_curvature(X, u, v, simplify=False):
 
     Notes
     -----
-    The paper's eq. (27) gives :math:`R = 2K` for the apparent sphere (ERRATA rows 22-25).
+    The paper's eq. (27) gives :math:`R = 2K` for the apparent sphere (errata 22-25).
 
     Examples
     --------
@@ -654,7 +654,7 @@ def gaussian_curvature_from_metric(g, u, v, simplify=False):
 
     Notes
     -----
-    Used to get the paper's eq. (27) from its metric (26) (ERRATA row 22).
+    Used to get the paper's eq. (27) from its metric (26) (erratum 22).
 
     Examples
     --------
@@ -691,7 +691,7 @@ def scalar_curvature(X, u, v, simplify=False):
     Notes
     -----
     The paper's eq. (27); in two dimensions the Riemann tensor has one independent
-    component and :math:`R = 2K` (ERRATA row 22).
+    component and :math:`R = 2K` (erratum 22).
 
     Examples
     --------
@@ -713,7 +713,7 @@ def curve_curvature(r, s, simplify=False):
 
     Notes
     -----
-    The paper's eq. (28) for the apparent vertical line (ERRATA rows 26-27).
+    The paper's eq. (28) for the apparent vertical line (errata 26-27).
 
     Examples
     --------
@@ -738,8 +738,8 @@ def curve_torsion(r, s, simplify=False):
 
     Notes
     -----
-    The paper's eq. (28) (:math:`\tau = 0` for the apparent line, ERRATA rows 26, 28) and
-    ERRATA row 29: the image of a plane curve whose plane does not contain the velocity is
+    The paper's eq. (28) (:math:`\tau = 0` for the apparent line, errata 26, 28) and
+    erratum 29: the image of a plane curve whose plane does not contain the velocity is
     in general *not* planar.
 
     Examples
@@ -1029,7 +1029,7 @@ def cone_eq21(cone, beta):
     -------
     (sympy.Matrix, sympy expression)
         :math:`\boldsymbol\varphi` and :math:`\cos\omega` as in the paper. Note
-        :math:`|\boldsymbol\varphi|^2 = \cos^2\omega + \sin^2\omega' \ne 1` (ERRATA row 12):
+        :math:`|\boldsymbol\varphi|^2 = \cos^2\omega + \sin^2\omega' \ne 1` (erratum 12):
         :func:`boost_cone` normalises.
 
     Notes
@@ -1075,7 +1075,7 @@ def boost_cone(cone, beta):
 
     Notes
     -----
-    The paper's eq. (21) with ERRATA row 12's correction of the half-angle.
+    The paper's eq. (21) with erratum 12's correction of the half-angle.
 
     Examples
     --------
@@ -1115,7 +1115,7 @@ class SilhouetteProof:
     psi_derivative : sympy expression
         :math:`\partial_\psi(\hat n\cdot\hat\varphi)` (the angle to the axis is constant).
     axis_norm_residual : sympy expression
-        :math:`|\boldsymbol\varphi|^2 - (\cos^2\omega + \sin^2\omega')` (ERRATA row 12).
+        :math:`|\boldsymbol\varphi|^2 - (\cos^2\omega + \sin^2\omega')` (erratum 12).
     cos_half_angle : sympy expression
         :math:`\cos\omega/|\boldsymbol\varphi|`, the true half-angle in S.
     """
@@ -1206,7 +1206,7 @@ def circular_silhouette_proof(beta=sym.beta):
        for every :math:`\psi`, with :math:`(\boldsymbol\varphi, \cos\omega)` of eq. (21);
     3. hence the angle to the axis is constant: :math:`\partial_\psi(\hat n\cdot\hat\varphi)
        = 0`, i.e. the silhouette is a circle on the sky;
-    4. :math:`|\boldsymbol\varphi|^2 = \cos^2\omega + \sin^2\omega'` (ERRATA row 12), so
+    4. :math:`|\boldsymbol\varphi|^2 = \cos^2\omega + \sin^2\omega'` (erratum 12), so
        the half-angle in S is :math:`\arccos(\cos\omega/|\boldsymbol\varphi|)`, not
        :math:`\omega`.
 
@@ -1224,7 +1224,7 @@ def circular_silhouette_proof(beta=sym.beta):
 
     Notes
     -----
-    The paper's eqs. (18)-(21) and section 2.2 (Penrose 1959); ERRATA rows 11-12. Runs in a
+    The paper's eqs. (18)-(21) and section 2.2 (Penrose 1959); errata 11-12. Runs in a
     few seconds.
 
     Examples

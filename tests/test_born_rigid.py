@@ -2,7 +2,7 @@
 
 Every expected value comes from an independent computation: a 60-digit mpmath bisection
 on the *literal* hyperbola (x - x_P)^2 - (t - t_P)^2 = (1/alpha + l)^2 (no closed form),
-the paper's equations as corrected in shared/paper/ERRATA.md, hand derivations written
+the paper's equations as corrected in the errata checklist (book/errata.md), derivations written
 out here, finite differences, or the generic root finder (method="solve").
 """
 
@@ -234,7 +234,7 @@ def test_paper_eqs_34_35_parametric_worldline():
 
 
 def test_paper_eq_36_corrected_values():
-    # ERRATA row 43: the true value 4.6036 (the misprinted eq. 36 gives 4.9809), and
+    # erratum 43: the true value 4.6036 (the misprinted eq. 36 gives 4.9809), and
     # x(t = 0, l' = 0) = x0 (the printed form gives 0.136).
     assert rc.BornRigid(0.9, 0.5, (1, 0, 0)).position([3.0, 0, 0], 2.0)[0] == pytest.approx(
         4.6036, abs=5e-5)
@@ -444,7 +444,7 @@ def test_broadcasting_points_against_times():
 # ------------------------------------------------------------------- visibility horizon
 @pytest.mark.parametrize("alpha,v0,x0", MOTIONS)
 def test_first_visible_is_the_same_for_every_point_and_matches_brute_force(alpha, v0, x0):
-    # ERRATA row 53: threshold x0 - sqrt((1+v)/(1-v))/alpha, independent of l and y
+    # erratum 53: threshold x0 - sqrt((1+v)/(1-v))/alpha, independent of l and y
     m = rc.BornRigid(alpha, v0, x0)
     expected = x0[0] - math.sqrt((1 + v0) / (1 - v0)) / alpha
     rng = np.random.default_rng(5)
@@ -495,12 +495,12 @@ def test_paper_eqs_37_38_39_point_from_rest(alpha):
     assert np.allclose(rc.emission_time(m, p, x), t37, rtol=1e-13, atol=1e-14 / alpha)
     assert np.allclose(rc.apparent_position(m, p, x)[:, 0], x38, rtol=1e-12, atol=1e-14 / alpha)
     assert np.allclose(rc.apparent_velocity(m, p, x)[:, 0], v39, rtol=1e-11, atol=1e-14)
-    # eq. 39 is the derivative of eq. 38 and is 0 at t_obs = 0 (ERRATA row 48)
+    # eq. 39 is the derivative of eq. 38 and is 0 at t_obs = 0 (erratum 48)
     assert float(rc.apparent_velocity(m, p, 0.0)[0]) == pytest.approx(0.0, abs=1e-15)
 
 
 def _xapp_branches(alpha, lp, x):
-    """Eqs. (40)/(xapp1) and (40lol)/(xapp2) with their domains (ERRATA rows 49-51)."""
+    """Eqs. (40)/(xapp1) and (40lol)/(xapp2) with their domains (errata 49-51)."""
     if alpha > -2 * lp / (lp**2 + x**2):
         t = (-2 * lp - lp**2 * alpha + 2 * x + x**2 * alpha) / (2 + 2 * x * alpha)
         xa = (2 * lp + lp**2 * alpha + x**2 * alpha) / (2 + 2 * x * alpha)
@@ -525,9 +525,9 @@ def test_paper_eqs_40_xapp1_xapp2():
         scale = abs(x) + abs(t) + abs(lp) + 1 / alpha
         assert abs(float(ev.t_em) - t) < 1e-12 * scale
         assert abs(float(ev.x_em[0]) - xa) < 1e-12 * scale
-        assert (branch == "xapp2") == (float(ev.x_em[0]) < 0)   # ERRATA row 51
+        assert (branch == "xapp2") == (float(ev.x_em[0]) < 0)   # erratum 51
     assert seen == {"xapp1", "xapp2"}
-    # the paper's sqrt(3) for l' = -1, alpha = 0.5 (ERRATA row 50)
+    # the paper's sqrt(3) for l' = -1, alpha = 0.5 (erratum 50)
     assert math.sqrt((2 - 0.5) / 0.5) == pytest.approx(math.sqrt(3))
 
 
@@ -547,14 +547,14 @@ def test_paper_eq_42_rod_length_and_its_domain_failure():
             n_in += 1
             assert l_app(alpha, lp, x) == pytest.approx(lp / (1 + x * alpha), rel=1e-10)
     assert n_in > 100
-    # ERRATA row 54: alpha = .5, l' = 2, x_obs = 1: the true length 2.000, eq. (42) 1.333
+    # erratum 54: alpha = .5, l' = 2, x_obs = 1: the true length 2.000, eq. (42) 1.333
     assert l_app(0.5, 2.0, 1.0) == pytest.approx(2.0, abs=5e-4)
     assert 2.0 / (1 + 0.5) == pytest.approx(1.333, abs=5e-4)
     # outside the domain: xapp1(l'/2) - xapp2(-l'/2)
     _, _, front = _xapp_branches(0.5, 1.0, 1.0)
     b, _, rear = _xapp_branches(0.5, -1.0, 1.0)
     assert b == "xapp2" and l_app(0.5, 2.0, 1.0) == pytest.approx(front - rear, rel=1e-13)
-    # funky: continuous at sqrt(3) (1.0718), only the slope jumps (ERRATA row 52)
+    # funky: continuous at sqrt(3) (1.0718), only the slope jumps (erratum 52)
     s3 = math.sqrt(3)
     vals = [l_app(0.5, 2.0, s3 + d) for d in (-1e-7, 0.0, 1e-7)]
     assert vals[1] == pytest.approx(1.0718, abs=5e-5)
@@ -566,7 +566,7 @@ def test_paper_eq_42_rod_length_and_its_domain_failure():
 
 
 def _t43(alpha, y, x, sign):
-    """Eqs. (43) (sign +1) / (43second) (sign -1), denominators corrected (ERRATA row 55)."""
+    """Eqs. (43) (sign +1) / (43second) (sign -1), denominators corrected (erratum 55)."""
     num = 2 * x - x**3 * alpha**2 + x * y**2 * alpha**2
     root = math.sqrt(4 * y**2 + (x**2 - y**2) ** 2 * alpha**2)
     return (num + sign * root) / (2 * (1 - x**2 * alpha**2))
@@ -583,7 +583,7 @@ def test_paper_eq_43second_vertical_line():
         m = rc.BornRigid(alpha)
         t = float(rc.emission_time(m, [0, y, 0], x))
         scale = abs(t) + abs(x) + abs(y) + 1
-        assert abs(t - _t43(alpha, y, x, -1)) < 1e-10 * scale          # ERRATA row 56
+        assert abs(t - _t43(alpha, y, x, -1)) < 1e-10 * scale          # erratum 56
         if x > 1 / alpha:
             assert abs(t - _t43(alpha, y, x, +1)) > 1e-3                # '+' root spurious
     m = rc.BornRigid(0.5)
@@ -638,7 +638,7 @@ def _t45_corrected(alpha, v, y):
 
 
 def test_paper_eq_45_corrected_sign():
-    # ERRATA row 60: t_em = (v alpha y^2 - |y| sqrt(4 + alpha^2 y^2)) / (2 sqrt(1 - v^2))
+    # erratum 60: t_em = (v alpha y^2 - |y| sqrt(4 + alpha^2 y^2)) / (2 sqrt(1 - v^2))
     rng = np.random.default_rng(8)
     for _ in range(200):
         alpha, v, y = 10 ** rng.uniform(-1, 0.5), rng.uniform(-0.95, 0.95), rng.uniform(-5, 5)
@@ -677,7 +677,7 @@ def test_paper_eqs_47_49_sphere_at_t_obs_0():
         th, ph, pts = _paper_sphere_points(r)
         ev = rc.emission_event(m, pts, 0.0)
         s = np.sin(th) * np.sin(ph)
-        t47 = -(r / 2) * np.sqrt(4 + r**2 * alpha**2 + 4 * r * alpha * s)   # ERRATA row 63
+        t47 = -(r / 2) * np.sqrt(4 + r**2 * alpha**2 + 4 * r * alpha * s)   # erratum 63
         assert np.allclose(ev.t_em, t47, rtol=1e-13)
         x49 = r * s + r**2 * alpha / 2
         assert np.allclose(ev.x_em[:, 0], x49, rtol=1e-13, atol=1e-14)
@@ -697,7 +697,7 @@ def test_paper_eq_50_circle():
 
 
 def test_paper_eq_51_alpha_to_zero_limit():
-    # ERRATA row 62: the limit of the apparent line at x_obs = 0 is x = -v gamma |y|
+    # erratum 62: the limit of the apparent line at x_obs = 0 is x = -v gamma |y|
     for v in (0.3, 0.7, -0.5):
         g = 1 / math.sqrt(1 - v * v)
         ys = np.linspace(-5, 5, 21)

@@ -143,7 +143,7 @@ def test_apparent_separation_stable_at_large_times():
         )
 
 
-# ---- the paper's examples (corrected per ERRATA.md) --------------------------------------
+# ---- the paper's examples (corrected per the errata checklist, book/errata.md) ----------
 
 
 def test_paper_fig2_example():
@@ -155,7 +155,7 @@ def test_paper_fig2_example():
 @pytest.mark.parametrize("beta", [0.1, 0.3, 0.5, 0.6, 0.9, 0.99])
 @pytest.mark.parametrize("t_obs", [-7.0, -2.0, 2.0, 7.0])
 def test_paper_eqs_11_12_24(beta, t_obs):
-    # eq. 24 / ERRATA rows 5, 6, 18: x_app = beta t_obs / (1 + beta sgn t_obs), x = beta t_em
+    # eq. 24 / errata 5, 6, 18: x_app = beta t_obs / (1 + beta sgn t_obs), x = beta t_em
     m = rc.Inertial([beta, 0, 0])
     x = rc.apparent_position(m, [0, 0, 0], t_obs)
     t_em = rc.emission_time(m, [0, 0, 0], t_obs)
@@ -202,7 +202,7 @@ def test_paper_doppler9(theta_r, beta):
     m = rc.Inertial([beta * np.cos(theta_r), 0, beta * np.sin(theta_r)], a=[a, 0, 0])
     D = rc.doppler_factor(m, [0, 0, 0], a)
     assert D == pytest.approx(np.sqrt(1 - beta**2) / (1 + beta * np.cos(theta_r)), rel=1e-13)
-    if abs(np.cos(theta_r)) < 1e-12:  # transverse Doppler effect: 1/gamma (ERRATA row 34)
+    if abs(np.cos(theta_r)) < 1e-12:  # transverse Doppler effect: 1/gamma (erratum 34)
         assert D == pytest.approx(np.sqrt(1 - beta**2))
 
 

@@ -136,7 +136,7 @@ def test_received_wavelength_and_errors():
 
 
 def doppler10(lam_s, beta, t):
-    """The paper's eq. (doppler10), north pole of the unit sphere (ERRATA row 35)."""
+    """The paper's eq. (doppler10), north pole of the unit sphere (erratum 35)."""
     return lam_s * np.sqrt(1 - beta**2) / (1 - t * beta**2 / np.sqrt(1 - beta**2 + t**2 * beta**2))
 
 
@@ -212,7 +212,7 @@ def rest_frame_photon(m, ev):
 
 @given(unit, speed, vec10, vec10, st.floats(-50, 50))
 def test_aberrated_rest_frame_direction_is_minus_x_app(direction, s, a, xp, t_obs):
-    # the paper's claim after eq. (doppler13) (ERRATA row 36)
+    # the paper's claim after eq. (doppler13) (erratum 36)
     m = rc.Inertial(s * direction, a)
     ev = rc.emission_event(m, xp, t_obs)
     assume(np.linalg.norm(ev.x_em) > 1e-6)
@@ -227,7 +227,7 @@ def test_aberrated_rest_frame_direction_is_minus_x_app(direction, s, a, xp, t_ob
 
 def test_papers_doppler6_with_corrected_doppler7_gives_the_same_r_hat():
     # r'(x'0) = -beta x'0 + beta (beta.d) gamma/(1+gamma) - d with d the point's lab
-    # position at t = 0 and x'0 = gamma (t_obs + beta.d) (ERRATA row 32, second form)
+    # position at t = 0 and x'0 = gamma (t_obs + beta.d) (erratum 32, second form)
     rng = np.random.default_rng(5)
     for _ in range(100):
         beta = rng.normal(size=3)

@@ -66,7 +66,7 @@ print(json.dumps({"backend": matplotlib.rcParams._get_backend_or_none() == b0,
 def test_lightcone_fig2_point_event_is_the_papers():
     fig = rcp.lightcone_diagram(rc.Inertial([0.5, 0, 0]), [[0, 0, 0]], t_obs=1.0)
     ev = _trace(fig, "emission events")
-    # fig. 2 caption (ERRATA row 4): emission at (t, x, y) = (2/3, 1/3, 0)
+    # fig. 2 caption (erratum 4): emission at (t, x, y) = (2/3, 1/3, 0)
     assert ev.z[0] == pytest.approx(2 / 3, abs=1e-14)
     assert ev.x[0] == pytest.approx(1 / 3, abs=1e-14)
     assert ev.y[0] == pytest.approx(0.0, abs=1e-14)
@@ -137,7 +137,7 @@ def test_lightcone_trace_sets_and_born_rigid_horizon():
     fig = rcp.lightcone_diagram(m, shapes.circle(n=12), 0.0)
     hz = _trace(fig, "past horizon t + x = t* (sets visibility)")
     X, Z = np.asarray(hz.x, dtype=float), np.asarray(hz.z, dtype=float)
-    t_star = x0 - np.sqrt((1 + v0) / (1 - v0)) / alpha      # ERRATA row 53
+    t_star = x0 - np.sqrt((1 + v0) / (1 - v0)) / alpha      # erratum 53
     np.testing.assert_allclose(Z + X, t_star, atol=1e-12)    # null plane t + x = t*
     # the pivot (t_P, x_P) = (-gamma v / alpha, x0 - gamma / alpha) lies on it
     g = 1 / np.sqrt(1 - v0**2)
@@ -169,10 +169,10 @@ def test_minkowski_inertial_apparent_trajectory_is_eq24():
     ax = fig.axes[0]
     line = next(ln for ln in ax.lines if ln.get_label().startswith("apparent"))
     x_app, t = line.get_xdata(), line.get_ydata()
-    # eq. (24) with ERRATA row 5: beta t / (1 + beta sgn t)
+    # eq. (24) with erratum 5: beta t / (1 + beta sgn t)
     np.testing.assert_allclose(x_app, beta * t / (1 + beta * np.sign(t)), atol=1e-12)
     ev = next(ln for ln in ax.lines if ln.get_label() == "emission events")
-    # emission events: t_obs = 2 -> t_em = 2/(1.6) = 1.25 (ERRATA row 6)
+    # emission events: t_obs = 2 -> t_em = 2/(1.6) = 1.25 (erratum 6)
     np.testing.assert_allclose(sorted(ev.get_ydata()), [-5.0, 1.25], atol=1e-12)
     assert ax.get_xlabel() == "x (light-seconds)" and ax.get_ylabel() == "t (s)"
 
@@ -185,7 +185,7 @@ def test_minkowski_born_rigid_horizon_threshold_and_eq38():
     app = next(ln for ln in ax.lines if ln.get_label().startswith("apparent"))
     t = app.get_ydata()
     x = app.get_xdata()
-    # eq. (38): x_app = t^2 alpha / (2 + 2 t alpha) for t > -1/alpha (ERRATA row 46)
+    # eq. (38): x_app = t^2 alpha / (2 + 2 t alpha) for t > -1/alpha (erratum 46)
     np.testing.assert_allclose(x, t**2 * alpha / (2 + 2 * t * alpha), rtol=1e-9, atol=1e-12)
     thr = next(ln for ln in ax.lines if ln.get_label().startswith("visibility threshold"))
     assert thr.get_ydata()[0] == pytest.approx(-1 / alpha)
@@ -286,7 +286,7 @@ def test_snapshots_plane_view_of_a_line_fig12():
     seen = next(t for t in fig.data if t.meta["kind"] == "seen")
     x, z = np.asarray(seen.x, dtype=float), np.asarray(seen.y, dtype=float)
     ok = np.isfinite(x)
-    # eq. (23) (ERRATA row 15): x = beta (x_obs - sqrt(x_obs^2 b^2 + z^2 (1 - b^2))) / (1 - b^2)
+    # eq. (23) (erratum 15): x = beta (x_obs - sqrt(x_obs^2 b^2 + z^2 (1 - b^2))) / (1 - b^2)
     b2 = beta**2
     ref = beta * (x_obs - np.sqrt(x_obs**2 * b2 + z[ok] ** 2 * (1 - b2))) / (1 - b2)
     np.testing.assert_allclose(x[ok], ref, atol=1e-12)
@@ -402,7 +402,7 @@ def test_camera_silhouette_is_a_circle_of_the_right_size_at_rest():
                               & np.roll(h, -1, 1)))
     rr_ = np.hypot(*img.to_axis(img.image.direction[ii, jj]).T)
     assert np.all(np.abs(rr_ - np.degrees(radius)) < 1.2 * pix)
-    # moving: still a circle (Penrose; ERRATA row 11)
+    # moving: still a circle (Penrose; erratum 11)
     _, _, moving = _sphere_camera(silhouette=True)
     assert moving.circle_fit[2] < 1e-9
 
@@ -473,7 +473,7 @@ def test_apparent_length_curve_rod_fig11():
     fig = rcp.apparent_length_curve(rc.Inertial([beta, 0, 0]), [0, 0, 0], [1, 0, 0],
                                     [-1e7, -1e6, 1e6, 1e7])
     l_app, l_meas = fig.axes[0].lines[0].get_ydata(), fig.axes[0].lines[1].get_ydata()
-    # eq. (22) / ERRATA row 14: (1/gamma)/(1 -+ beta) far before / after
+    # eq. (22) / erratum 14: (1/gamma)/(1 -+ beta) far before / after
     np.testing.assert_allclose(l_app, [1 / g / (1 - beta)] * 2 + [1 / g / (1 + beta)] * 2,
                                rtol=1e-9)
     # measured = difference of two lab positions ~1e7: float64 keeps ~1e-9 of it

@@ -210,7 +210,7 @@ def test_visibility_horizons_of_figs_29_30(name, horizon):
     shown = [bool(rc.apparent(mesh, s.motion, t).visible.any()) for t in s.t_obs]
     assert shown == [t > horizon for t in s.t_obs]
     if name == "fig30_vertical_line":
-        assert shown == [False, False, False, True, True]            # ERRATA row 66
+        assert shown == [False, False, False, True, True]            # erratum 66
         assert "0.8775" in s.note
 
 

@@ -191,7 +191,7 @@ def test_fig02_caption():
 @pytest.mark.parametrize("name, x_prime", [("fig12_vertical_line", 10.0),
                                            ("fig03_vertical_line", 1.0)])
 def test_vertical_lines_follow_eq_23(name, x_prime):
-    # Eq. (23) (ERRATA row 15, PASS); fig. 3's line lies along y instead of z.
+    # Eq. (23) (erratum 15, PASS); fig. 3's line lies along y instead of z.
     s = scenes.get(name)
     b = s.motion.beta[0]
     body = s.mesh()
@@ -208,7 +208,7 @@ def test_vertical_lines_follow_eq_23(name, x_prime):
 
 
 def test_fig10_rod_stretched_approaching_contracted_receding():
-    # Corrected eq. (22) (ERRATA row 14): x = q/(1 + beta sgn q), q = beta t + x' lambda/gamma
+    # Corrected eq. (22) (erratum 14): x = q/(1 + beta sgn q), q = beta t + x' lambda/gamma
     s = scenes.get("fig10_rod")
     b, body = s.motion.beta[0], s.mesh()
     q0 = body.vertices[:, 0] * np.sqrt(1 - b * b)
@@ -324,11 +324,11 @@ def test_fig18_observer_inside_the_cube_at_lab_time_minus_one():
 
 
 def test_notes_flag_the_papers_contradictions():
-    assert "ERRATA row 14" in scenes.get("fig10_rod").note
-    assert "ERRATA row 25" in scenes.get("fig21_sphere_curvature").note
+    assert "erratum 14" in scenes.get("fig10_rod").note
+    assert "erratum 25" in scenes.get("fig21_sphere_curvature").note
     assert "a = 0" in scenes.get("fig08_new_offset_sphere").note
     for n in ("doppler_fig_2_sphere", "doppler_fig_4_sphere", "doplol_sphere_oblique"):
-        assert "ERRATA rows 31-32" in scenes.get(n).note
+        assert "errata 31-32" in scenes.get(n).note
 
 
 def test_exotic_scenes_move_down_at_095():

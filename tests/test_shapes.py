@@ -339,7 +339,7 @@ def test_apparent_doppler_from_the_apparent_directions():
 
 @pytest.mark.parametrize("t_obs", [-7.0, -1.0, 0.0, 0.5, 6.0])
 def test_apparent_sphere_matches_paper_eq_15(t_obs):
-    # Eq. (15) (ERRATA row 8, PASS): x-component for a = 0, beta along x, paper's angles
+    # Eq. (15) (erratum 8, PASS): x-component for a = 0, beta along x, paper's angles
     b, r = 0.7, 2.0
     s = shapes.sphere(r, n_theta=16, n_phi=24, parametrisation="paper")
     seen = rc.apparent(s, rc.Inertial([b, 0, 0]), t_obs)

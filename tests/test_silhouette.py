@@ -4,8 +4,8 @@ The outline is found numerically (support points refined by Newton's method) wit
 assuming it is a circle. It is checked against: the definition (no surface point lies
 outside it; the line of sight is tangent to the apparent surface there); an independent
 prediction (the rest-frame tangent cone, carried to the lab by aberration); the paper's
-eq. (21) cone in its corrected form (ERRATA row 12); fig. 9's numbers; controls that are
-not circles (a proper ellipsoid, ERRATA row 11; a cube).
+eq. (21) cone in its corrected form (erratum 12); fig. 9's numbers; controls that are
+not circles (a proper ellipsoid, erratum 11; a cube).
 """
 
 import numpy as np
@@ -60,7 +60,7 @@ def test_moving_sphere_outline_is_a_circle(direction, s, a, t_obs, radius):
     assume(np.linalg.norm(observer_in_rest_frame(m, t_obs)) > 1.05 * radius)
     d = rc.sphere_silhouette(m, [0, 0, 0], radius, t_obs, n=48)
     _, w, dev = rc.fit_circle_on_sky(d)
-    assert dev <= 1e-9  # Penrose (1959); the paper's section 2.2 (ERRATA row 11)
+    assert dev <= 1e-9  # Penrose (1959); the paper's section 2.2 (erratum 11)
     assert 0 < w < np.pi
 
 
@@ -155,7 +155,7 @@ def test_papers_eq21_cone_with_the_errata_half_angle(seed):
     lam_bar = rc.lorentz_matrix(beta)  # x'^mu = Lambda-bar^mu_nu x^nu (lab -> rest)
     phi = lam_bar[1:, 1:].T @ phi_p - g * beta * cos_wp  # eq. (21)
     cos_w = g * cos_wp - g * beta @ phi_p
-    # ERRATA row 12: |phi|^2 = cos^2 omega + sin^2 omega', half-angle arccos(cos omega/|phi|)
+    # erratum 12: |phi|^2 = cos^2 omega + sin^2 omega', half-angle arccos(cos omega/|phi|)
     assert phi @ phi == pytest.approx(cos_w**2 + 1 - cos_wp**2, rel=1e-13)
     axis, w, dev = rc.fit_circle_on_sky(rc.sphere_silhouette(m, c_prime, r, 0.0, n=64))
     assert dev < 1e-12
@@ -214,7 +214,7 @@ def test_generic_silhouette_sphere_circle_ellipsoid_not():
     ref_axis, ref_w, _ = rc.fit_circle_on_sky(rc.sphere_silhouette(m, [0, 0, 0], 1.0, 1.0))
     assert dev < 1e-12 and float(angle(axis, ref_axis)) < 1e-11
     assert w == pytest.approx(ref_w, abs=1e-12)
-    # the control of ERRATA row 11: a proper ellipsoid's outline is far from a circle
+    # the control of erratum 11: a proper ellipsoid's outline is far from a circle
     assert rc.fit_circle_on_sky(silhouette(ellipsoid, m, 1.0, n=72, clip=False))[2] > 1e-3
     # at rest too: an ellipsoid seen from the side
     rest = rc.Inertial([0, 0, 0], [0, 6.0, 0])

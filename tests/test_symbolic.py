@@ -1,9 +1,9 @@
 """Tests of relcourse.symbolic: the derived closed forms against the paper (corrected by
-ERRATA.md), against the numeric engine, against 50-digit evaluation, and the geometry
+the errata checklist), against the numeric engine, against 50-digit evaluation, and the geometry
 functions against textbook surfaces and curves.
 
 Where a formula of the paper is typed in below, it is the *reference* (the corrected form
-of ERRATA.md), never a copy of the module's output.
+of the errata checklist), never a copy of the module's output.
 """
 
 import ast
@@ -101,7 +101,7 @@ def test_fig2_and_eq24_values():
     assert list(x) == [sp.Rational(1, 3), 0, 0]
     assert S.emission_time_inertial(xp=(0, 0, 0), beta=sp.Rational(1, 2), t_obs=1) == \
         sp.Rational(2, 3)
-    # eq. 24 (ERRATA rows 5, 18): beta t/(1 + beta sgn t), for beta > 0
+    # eq. 24 (errata 5, 18): beta t/(1 + beta sgn t), for beta > 0
     bp = sp.Symbol("b", positive=True)
     tp = sp.Symbol("t", positive=True)
     assert is_zero(S.apparent_map_inertial((0, 0, 0), bp, tp)[0] - bp * tp / (1 + bp))
@@ -127,7 +127,7 @@ def test_eq16_sphere_at_t0():
     eq16 = sp.Matrix([-r * b / W + r * sp.sin(th) * sp.sin(ph) / W,
                       r * sp.cos(ph) * sp.sin(th), r * sp.cos(th)])
     assert all(is_zero(X[i] - eq16[i]) for i in range(3))
-    # and it is the t_obs -> 0 case of eq. 15 (ERRATA row 9)
+    # and it is the t_obs -> 0 case of eq. 15 (erratum 9)
     assert is_zero(S.apparent_sphere()[0].subs(T, 0) - eq16[0])
 
 
@@ -155,7 +155,7 @@ def test_eq17_corrected_sign():
                ) / (1 - b**2)
     shift = S.sphere_offset_shift(a=a)
     assert is_zero(shift - corrected)
-    vals = {b: 0.6, a: 2, r: 1, th: 1, ph: 0.7}          # ERRATA row 10
+    vals = {b: 0.6, a: 2, r: 1, th: 1, ph: 0.7}          # erratum 10
     xp = [np.sin(1) * np.sin(0.7), np.sin(1) * np.cos(0.7), np.cos(1)]
     brute = (rc.apparent_position(rc.Inertial([0.6, 0, 0], a=[2, 0, 0]), xp, 0.0)[0]
              - rc.apparent_position(rc.Inertial([0.6, 0, 0]), xp, 0.0)[0])
@@ -176,7 +176,7 @@ def test_eq22_rod_corrected_domain():
         beta, t, L, la = gen.uniform(-0.95, 0.95), gen.uniform(-10, 10), gen.uniform(-5, 5), \
             gen.uniform(0, 1)
         qv = beta * t + L * la * np.sqrt(1 - beta**2)
-        ref = qv / (1 + beta * np.sign(qv))                     # ERRATA row 14
+        ref = qv / (1 + beta * np.sign(qv))                     # erratum 14
         engine = rc.apparent_position(rc.Inertial([beta, 0, 0]), [L * la, 0, 0], t)[0]
         assert f(beta, t, L, la) == pytest.approx(ref, rel=1e-12, abs=1e-13)
         assert engine == pytest.approx(ref, rel=1e-12, abs=1e-13)
@@ -196,7 +196,7 @@ def test_eq23_vertical_line_and_corrected_asymptotes():
     assert X[1] == 0 and X[2] == ell * lam
     z = sp.Symbol("z", real=True)
     up, down = S.vertical_line_asymptotes(z=z)
-    # ERRATA row 17: x = beta t/(1 - beta^2) -+ beta z/sqrt(1 - beta^2)
+    # erratum 17: x = beta t/(1 - beta^2) -+ beta z/sqrt(1 - beta^2)
     assert is_zero(up - (b * T / (1 - b**2) - b * z / W))
     assert is_zero(down - (b * T / (1 - b**2) + b * z / W))
     # numeric: far along the line the engine's image approaches these lines
@@ -207,9 +207,9 @@ def test_eq23_vertical_line_and_corrected_asymptotes():
         assert abs(x_far - line) < 1e-3          # the gap decays like 1/|z|
     x_slope = (rc.apparent_position(rc.Inertial([beta, 0, 0]), [0, 0, 2e6], t)[0]
                - rc.apparent_position(rc.Inertial([beta, 0, 0]), [0, 0, 1e6], t)[0]) / 1e6
-    assert x_slope == pytest.approx(-0.75, rel=1e-6)             # ERRATA row 16
+    assert x_slope == pytest.approx(-0.75, rel=1e-6)             # erratum 16
     up_num, _ = S.vertical_line_asymptotes(beta=sp.Rational(3, 5), t_obs=5, z=z)
-    assert up_num.subs(z, 0) == sp.Rational(75, 16)              # 4.6875, ERRATA row 17
+    assert up_num.subs(z, 0) == sp.Rational(75, 16)              # 4.6875, erratum 17
     # the printed asymptotes (through the origin) hold only at t_obs = 0
     assert is_zero(up.subs(T, 0) + b * z / W)
 
@@ -259,9 +259,9 @@ def test_eq27_gaussian_and_scalar_curvature():
 
 def test_curvature_special_points():
     K = sp.simplify(S.gaussian_curvature(S.apparent_sphere(t_obs=0), th, ph))
-    # (pi/2, pi/2): the end along the motion (ERRATA row 23)
+    # (pi/2, pi/2): the end along the motion (erratum 23)
     assert is_zero(K.subs({th: sp.pi / 2, ph: sp.pi / 2}) - 1 / (r**2 * (1 - b**2)))
-    # the poles, where the parametrisation is singular: as limits (ERRATA row 24)
+    # the poles, where the parametrisation is singular: as limits (erratum 24)
     for pole in (0, sp.pi):
         for p0 in (sp.Rational(1, 3), 2):
             assert is_zero(sp.limit(K.subs(ph, p0), th, pole) - (1 - b**2) / r**2)
@@ -270,7 +270,7 @@ def test_curvature_special_points():
     K_raw = S.gaussian_curvature(S.apparent_sphere(t_obs=0), th, ph)
     val = K_raw.evalf(40, subs={b: sp.Rational(3, 5), r: 2, th: sp.Float("1e-12", 40), ph: 1})
     assert abs(val - sp.Rational(16, 25) / 4) < 1e-12
-    # ERRATA row 25: as beta -> 1 the poles flatten (K -> 0); the ends blow up
+    # erratum 25: as beta -> 1 the poles flatten (K -> 0); the ends blow up
     assert sp.limit(K.subs({th: 0, r: 1}), b, 1, "-") == 0
     assert sp.limit(K.subs({th: sp.pi / 2, ph: sp.pi / 2, r: 1}), b, 1, "-") == sp.oo
 
@@ -289,13 +289,13 @@ def test_eq28_curvature_and_torsion_of_the_apparent_line():
     np.testing.assert_allclose(f(*args), f28(*args), rtol=1e-12, atol=1e-16)
     # and symbolically: both are >= 0, so compare their squares (rational functions)
     assert is_zero((kappa**2).subs(b, bp) - eq28**2)
-    # kappa(0) = 1/|t_obs|, independent of beta (ERRATA row 27: not 1/t_obs)
+    # kappa(0) = 1/|t_obs|, independent of beta (erratum 27: not 1/t_obs)
     for beta in (0.2, 0.9):
         assert f(beta, -4.0, 3.0, 0.0) == pytest.approx(0.25, rel=1e-14)
 
 
 def test_any_straight_line_appears_planar():
-    """ERRATA row 28: the image of any straight line (any direction, offset, time) has
+    """erratum 28: the image of any straight line (any direction, offset, time) has
     torsion 0; evaluated with 50 digits at random rational points."""
     gen = np.random.default_rng(11)
     for _ in range(4):
@@ -324,7 +324,7 @@ def _fd_torsion(points_fn, s, h=1e-2):
 
 
 def test_tilted_plane_circle_is_not_planar():
-    """ERRATA row 29: a circle in the y'z'-plane (not containing beta) has torsion != 0."""
+    """erratum 29: a circle in the y'z'-plane (not containing beta) has torsion != 0."""
     psi = sym.psi
     xp = (0, 2 + sp.cos(psi), -sp.sin(psi))
     X = S.apparent_map_inertial(xp=xp, beta=sp.Rational(4, 5), t_obs=1)
@@ -385,7 +385,7 @@ def test_circular_silhouette_proof_holds():
     # a numeric oblique velocity too
     assert S.circular_silhouette_proof([sp.Rational(1, 3), sp.Rational(-1, 2),
                                         sp.Rational(1, 5)]).holds()
-    # the true half-angle differs from the paper's omega (ERRATA row 12) ...
+    # the true half-angle differs from the paper's omega (erratum 12) ...
     vals = {b: sp.Rational(3, 5), sym.chi: 1, sym.xi: sp.Rational(1, 2), sym.omega_p: 0.3}
     cos_true = float(proof.cos_half_angle.subs(vals))
     assert abs(cos_true - float(proof.cos_omega.subs(vals))) > 1e-2

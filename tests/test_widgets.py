@@ -43,7 +43,7 @@ def test_update_shape_born_rigid_point_is_eq38():
     for t in (-1.0, 0.5, 3.0):
         d = widgets.update_shape({"shape": "point", "motion": "born rigid", "alpha": alpha,
                                   "offset_y": 0.0, "t_obs": t})
-        # eq. (38), ERRATA row 46: x_app = t^2 alpha / (2 + 2 t alpha)
+        # eq. (38), erratum 46: x_app = t^2 alpha / (2 + 2 t alpha)
         assert d["seen"]["vertices"][0, 0] == pytest.approx(t**2 * alpha / (2 + 2 * t * alpha),
                                                             abs=1e-12)
     before = widgets.update_shape({"shape": "point", "motion": "born rigid", "alpha": alpha,
@@ -209,7 +209,7 @@ def test_update_born_rigid_threshold_limit_and_eq42():
         widgets.update_born_rigid({"alpha": alpha, "length": 4.0})
     early = widgets.update_born_rigid({"alpha": alpha, "t_obs": -2.5})
     assert early["visible"] is False and np.isnan(early["seen"]).all()
-    # eq. (42), ERRATA row 54 (valid for x_obs^2 >= l'/alpha - l'^2/4): l' / (1 + x_obs alpha)
+    # eq. (42), erratum 54 (valid for x_obs^2 >= l'/alpha - l'^2/4): l' / (1 + x_obs alpha)
     x_obs = 3.0
     d = widgets.update_born_rigid({"alpha": alpha, "v0": 0.0, "length": L, "t_obs": x_obs})
     l_app = d["seen"][2, 0] - d["seen"][0, 0]

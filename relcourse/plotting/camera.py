@@ -241,7 +241,7 @@ def camera_image(mesh, motion, t_obs, *, projection="angular", direction=None, u
     Notes
     -----
     The paper's figs. 8 and 8_new and its camera figure (section 2.2); the circular
-    silhouette is ERRATA row 11. The image is exact per pixel (no painter's algorithm).
+    silhouette is erratum 11. The image is exact per pixel (no painter's algorithm).
 
     Examples
     --------

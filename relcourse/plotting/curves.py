@@ -123,9 +123,9 @@ def apparent_length_curve(motion, xp_a, xp_b, t_obs, *, measured=True, label=Non
 
     Notes
     -----
-    Inertial rod along the motion: the paper's eq. (22) with ERRATA row 14 (fig. 11,
+    Inertial rod along the motion: the paper's eq. (22) with erratum 14 (fig. 11,
     stretched by :math:`1/(1-\beta)` while approaching, contracted by :math:`1/(1+\beta)`
-    receding). Born-rigid rod: eq. (42) with ERRATA row 54 (figs. 26 and "funky").
+    receding). Born-rigid rod: eq. (42) with erratum 54 (figs. 26 and "funky").
 
     Examples
     --------
@@ -261,7 +261,7 @@ def wavelength_curve(motion, xp, t_obs, *, lambda_source=580.0, band=True, label
 
     Notes
     -----
-    The paper's eqs. (doppler1)-(doppler8) with ERRATA rows 31-32; its "Doppler
+    The paper's eqs. (doppler1)-(doppler8) with errata 31-32; its "Doppler
     wavelength" figure (doppler_fig_3) shows a 580 nm source going from blue to red.
 
     Examples

@@ -69,7 +69,7 @@ def doppler_colors(doppler, lambda_source=580.0, searchlight=False, kind="specif
 
     Notes
     -----
-    The paper's eqs. (doppler8)-(doppler10) (ERRATA rows 31-32, 35).
+    The paper's eqs. (doppler8)-(doppler10) (errata 31-32, 35).
 
     Examples
     --------
@@ -184,7 +184,7 @@ def doppler_map(mesh, motion, t_obs, *, lambda_source=580.0, searchlight=False,
     -----
     The paper's doppler figs. 2 and 4 (a sphere at several times and speeds, "the black
     areas represent wavelengths invisible to the human eye") and "doplol" (an oblique
-    velocity), with the corrected Doppler factor of ERRATA rows 31-32.
+    velocity), with the corrected Doppler factor of errata 31-32.
 
     Examples
     --------

@@ -104,7 +104,7 @@ def lightcone_diagram(motion, body, t_obs, *, t_range=None, n_samples=120, max_w
     (Born-rigid); the figures are its figs. 1-4 (inertial), 27 and 34 (accelerated).
     The horizon drawn is the body's **past horizon**, the null plane
     :math:`t + x = t^* = t_P + x_P` through the pivot and the observer's visibility
-    threshold :math:`t^*` = ``motion.first_visible`` (ERRATA row 53): every event of the
+    threshold :math:`t^*` = ``motion.first_visible`` (erratum 53): every event of the
     body has :math:`t + x > t^*`, so before :math:`t^*` no light from it has reached the
     observer. (The future horizon :math:`t - t_P = x - x_P` is not drawn.)
 

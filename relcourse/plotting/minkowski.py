@@ -149,9 +149,9 @@ def minkowski_diagram(motion, body, t_obs=(), *, t_range=None, x_range=None, n_s
     Notes
     -----
     The apparent trajectory of an inertial point along x is the paper's eq. (24) with
-    ERRATA row 5, :math:`x_{app} = \beta t_{obs}/(1 + \beta\,\mathrm{sgn}\,t_{obs})`; of a
+    erratum 5, :math:`x_{app} = \beta t_{obs}/(1 + \beta\,\mathrm{sgn}\,t_{obs})`; of a
     uniformly accelerated point eq. (38), with the horizontal asymptote at the visibility
-    threshold :math:`t_{obs} = -1/\alpha` (fig. 24, ERRATA rows 48, 53).
+    threshold :math:`t_{obs} = -1/\alpha` (fig. 24, errata 48, 53).
 
     A Born-rigid body's worldlines are hyperbolae about the pivot :math:`(t_P, x_P)`,
     asymptotic to two null lines through it: the **future horizon**

@@ -3,7 +3,7 @@
 In a live kernel plotly's default (mimetype) renderer is right: JupyterLab draws the
 figure. The static book (Jupyter Book 1 / myst-nb) skips that mimetype, and the
 ``notebook_connected`` renderer fetches plotly.js from a CDN (blank offline). The recipe
-(see ``shared/TOOLCHAIN.md``): keep the mimetype output for JupyterLab and add an HTML
+: keep the mimetype output for JupyterLab and add an HTML
 output that does *not* embed plotly.js; the book build copies plotly's own
 ``plotly.min.js`` into ``_static/`` and loads it on every page.
 
@@ -69,7 +69,7 @@ def use_book_renderer():
     Notes
     -----
     ``plotly.io._base_renderers.HtmlRenderer(include_plotlyjs=False)`` is the route
-    measured in ``shared/TOOLCHAIN.md``; MathJax is not requested from a CDN either.
+    that works offline (checked by the book build); MathJax is not requested from a CDN either.
 
     Examples
     --------

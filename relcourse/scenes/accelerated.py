@@ -10,7 +10,7 @@ parameter out, or contradicts the physics, ``note`` says what is used and why.
 Keys used in ``extra``:
 
 - ``valid``: False when the paper's body reaches beyond the pivot (some point has
-  1 + alpha*l <= 0, ERRATA rows 44 and 54). ``mesh()`` is still the paper's body, and
+  1 + alpha*l <= 0, errata 44 and 54). ``mesh()`` is still the paper's body, and
   :func:`relcourse.apparent` / :meth:`~relcourse.BornRigid.position` then raise a
   :class:`~relcourse.RelativityError` that counts the offending points: the notebooks
   catch it and explain the paper's "cut-off sphere". ``max_rear_extent`` is 1/alpha.
@@ -137,9 +137,9 @@ _add(
     view="minkowski",
     note="The paper's left end (l = -3) lies beyond the pivot: 1 + alpha l = -1.7 < 0 "
          "(1/alpha = 1.11). Its 'very different' worldline is the minus-sign branch of "
-         "eq. (36), which no point of a rigid body can follow (ERRATA rows 43-44); "
-         "BornRigid raises RelativityError for it. Eq. (36) itself is misprinted (ERRATA "
-         "row 43); the corrected form is used.",
+         "eq. (36), which no point of a rigid body can follow (errata 43-44); "
+         "BornRigid raises RelativityError for it. Eq. (36) itself is misprinted (erratum "
+         "43); the corrected form is used.",
     extra={"valid": False, "max_rear_extent": 1.0 / 0.9, "points_l": (-3.0, 0.0, 3.0),
            "t_range": (-4.0, 4.0)},
 )
@@ -154,7 +154,7 @@ _add(
     t_obs=(-1.5, -1.0, 0.0, 2.0, 4.0),
     view="curve",
     note="Eqs. (37)-(39). The apparent velocity tends to -infinity as t_obs -> -1/alpha = -2 "
-         "from above, and is 0 at t_obs = 0 (the text says 'as t_obs -> 0'; ERRATA row 48).",
+         "from above, and is 0 at t_obs = 0 (the text says 'as t_obs -> 0'; erratum 48).",
     extra={"points_l": (0.0,), "t_obs_range": (-1.9, 6.0), "first_visible": -2.0},
 )
 
@@ -184,7 +184,7 @@ _add(
          "has 1 + alpha l = -0.5 < 0, so BornRigid raises RelativityError. The printed "
          "curve l'/(1 + alpha t_obs) of eq. (42) is not the apparent length of any rigid "
          "rod; eq. (42) also needs the rear end in the (xapp1) branch, t_obs^2 >= "
-         "l'/alpha - l'^2/4 (ERRATA row 54). A rod with l' < 4 is physical.",
+         "l'/alpha - l'^2/4 (erratum 54). A rod with l' < 4 is physical.",
     extra={"valid": False, "max_rear_extent": 2.0, "rod_length": 6.0,
            "points_l": (-3.0, 3.0), "t_obs_range": (-1.9, 10.0)},
 )
@@ -199,8 +199,8 @@ _add(
     view="curve",
     note="The rear end is in the (xapp2) branch for |t_obs| < sqrt(3). The paper calls "
          "t_obs = sqrt(3) a discontinuity; the apparent length is continuous there (1.0718), "
-         "only its slope jumps (ERRATA row 52). Eq. (42) fails inside |t_obs| < sqrt(3) "
-         "(ERRATA row 54).",
+         "only its slope jumps (erratum 52). Eq. (42) fails inside |t_obs| < sqrt(3) "
+         "(erratum 54).",
     extra={"points_l": (-1.0, 1.0), "t_obs_range": (-1.9, 6.0)},
 )
 
@@ -229,7 +229,7 @@ _add(
     view="shape",
     note="Every point has l = 0, hence proper acceleration alpha. Emission times are the "
          "'-' root (43second) for every t_obs > -1/alpha; the '+' root (43) is spurious and "
-         "both printed denominators should read 2(1 - t_obs^2 alpha^2) (ERRATA rows 55-56). "
+         "both printed denominators should read 2(1 - t_obs^2 alpha^2) (errata 55-56). "
          "At t_obs = 0 the image is the parabola x = alpha y^2/2 (curvature eq. 44).",
 )
 
@@ -244,9 +244,9 @@ _add(
     view="shape",
     note="The paper gives no length; 20 (as in fig. 28) is used. It prints the times as "
          "-5, 1, 0, 2, 5, 15; the 1 is taken to be -1. The line is visible from t_obs = "
-         f"-2 sqrt(19) = {_horizon(_m29):.4f} on, not from -1/alpha (ERRATA row 66). At "
+         f"-2 sqrt(19) = {_horizon(_m29):.4f} on, not from -1/alpha (erratum 66). At "
          "t_obs = 0 the image has a corner at y = 0 (one-sided slopes -+ v0 gamma0, eq. 45 "
-         "with its sign corrected, ERRATA rows 60-61).",
+         "with its sign corrected, errata 60-61).",
     extra={"first_visible": _horizon(_m29)},
 )
 
@@ -261,7 +261,7 @@ _add(
     view="shape",
     note=f"The line is first visible at t_obs = 1 - sqrt(1.2/0.8)/10 = {_horizon(_m30):.4f}, "
          "so the paper's panels at t_obs = -10, -5 and 0 cannot show it (all points are "
-         "NaN / not visible); only t_obs = 5 and 10 do (ERRATA row 66).",
+         "NaN / not visible); only t_obs = 5 and 10 do (erratum 66).",
     extra={"first_visible": _horizon(_m30)},
 )
 
@@ -276,7 +276,7 @@ _add(
     view="shape",
     note="Paper parametrisation (r sin theta sin phi, r sin theta cos phi, r cos theta). At "
          "t_obs = 0 the apparent sphere is the proper sphere shifted by r^2 alpha/2 = 0.25 "
-         "(eq. 49); the emission times there are minus eq. (47) (ERRATA row 63). Nothing is "
+         "(eq. 49); the emission times there are minus eq. (47) (erratum 63). Nothing is "
          "visible before t_obs = -2.",
     extra={"first_visible": -2.0},
 )

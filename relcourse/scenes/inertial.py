@@ -56,7 +56,7 @@ _FAST_NE = (0.45, -0.45, 0.9 / np.sqrt(2.0))  # |beta| = 0.9 (figs. 7, 13)
 _SPHERE_TIMES = (-10.0, -5.0, 0.0, 5.0, 10.0)
 _GRAPH_TIMES = (-1.0, 0.0, 1.0, 2.0, 5.0)
 _DOPPLER_NOTE = (
-    "Doppler factors use the emitting point's own clock (ERRATA rows 31-32): the paper's "
+    "Doppler factors use the emitting point's own clock (errata 31-32): the paper's "
     "printed eq. (doppler7) is wrong for points with beta . x' != 0, so the colours of its "
     "figure may differ from these on the parts of the sphere ahead of and behind the centre."
 )
@@ -148,7 +148,7 @@ _PRESETS = (
         t_obs=(-10.0, -5.0, 0.0, 5.0, 10.0),
         note="The rod is lambda x', x' = (4, 0, 0), lambda in [0, 1]. Eq. (22) holds only "
              "where the image is at x > 0; for t_obs < 0 the 1 - beta branch applies "
-             "(ERRATA row 14). The engine is exact on both sides."),
+             "(erratum 14). The engine is exact on both sides."),
     _Preset(
         "fig11_rod_length", "fig. 11",
         "Apparent length of a rod of proper length 1 against t_obs, several speeds",
@@ -158,21 +158,21 @@ _PRESETS = (
         t_obs=tuple(np.linspace(-10.0, 10.0, 81)), view="curve",
         note="The paper gives neither the speeds nor the time axis; those of fig. 20 are "
              "used (beta = 0.1 ... 0.9) over -10 <= t_obs <= 10. The length is "
-             "(1/gamma)/(1 + beta sgn q) while both ends are on one side (ERRATA row 14).",
+             "(1/gamma)/(1 + beta sgn q) while both ends are on one side (erratum 14).",
         extra={"betas": (0.1, 0.3, 0.5, 0.7, 0.9), "t_obs_range": (-10.0, 10.0)}),
     _Preset(
         "fig12_vertical_line", "fig. 12",
         "Vertical line x' = (0, 0, 10), lambda in [-1, 1], beta = 0.9 along x: a hyperbola",
         beta=(0.9, 0.0, 0.0), body=_VLINE, t_obs=(-6.0, -3.0, 0.0, 3.0, 6.0, 10.0),
         view="curve",
-        note="The line is along z (the text calls it y; ERRATA row 15). Its asymptotes are "
+        note="The line is along z (the text calls it y; erratum 15). Its asymptotes are "
              "x = beta gamma^2 t_obs +- beta gamma z, not through the origin except at "
-             "t_obs = 0 (ERRATA row 17)."),
+             "t_obs = 0 (erratum 17)."),
     _Preset(
         "fig13_vertical_line_oblique", "fig. 13",
         "Vertical line of fig. 12 moving with beta = (0.45, -0.45, 0.9/sqrt 2)",
         beta=_FAST_NE, body=_VLINE, t_obs=(-10.0, -5.0, 0.0, 5.0, 10.0, 15.0), view="curve",
-        note="The image is a plane curve (torsion 0, ERRATA row 28): it lies in the plane "
+        note="The image is a plane curve (torsion 0, erratum 28): it lies in the plane "
              "spanned by beta and the line."),
     _Preset(
         "fig14_sine_surface", "fig. 14",
@@ -229,7 +229,7 @@ _PRESETS = (
         beta=(0.2, 0.0, 0.0),
         body=("point", {"xp": (0.0, 0.0, 1.0)}, "north pole (theta = 0) of the r = 1 sphere"),
         t_obs=tuple(np.linspace(-10.0, 10.0, 81)), view="curve",
-        note="Eq. (doppler10) for r = 1 (its t is t_obs; ERRATA row 35); the wavelength tends "
+        note="Eq. (doppler10) for r = 1 (its t is t_obs; erratum 35); the wavelength tends "
              "to sqrt((1 -+ beta)/(1 +- beta)) lambda_s. The time axis is not given: "
              "-10 <= t_obs <= 10, as in doppler_fig_2.",
         extra={"wavelength_nm": 580.0, "t_obs_range": (-10.0, 10.0)}),
@@ -262,7 +262,7 @@ _PRESETS = (
         t_obs=(0.0,),
         note="The paper's parametrisation (x = r sin theta sin phi). K = R/2 is largest at "
              "(pi/2, pi/2) and (pi/2, 3 pi/2) and tends to 0 at the poles as beta -> 1: the "
-             "text's 'K at the poles approaches infinity' is wrong (ERRATA row 25)."),
+             "text's 'K at the poles approaches infinity' is wrong (erratum 25)."),
     # ------------------------------------------------------------ concluding remarks
     _Preset(
         "camera_concluding", "camera (concluding remarks)",

@@ -781,7 +781,7 @@ def explore_born_rigid(**params):
 
     Notes
     -----
-    The paper's figs. 22-26 and 33; visibility threshold ERRATA rows 53 and 66; rigid
+    The paper's figs. 22-26 and 33; visibility threshold errata 53 and 66; rigid
     limit eq. (48).
 
     Examples
