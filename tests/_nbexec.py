@@ -28,13 +28,13 @@ def executed(name, timeout=900):
     key = str(path)
     if key not in _CACHE:
         nb = nbformat.read(path, as_version=4)
-        old = os.environ.pop("RELCOURSE_BOOK", None)
+        # as in JupyterLab: live widgets, matplotlib's inline backend (CI sets MPLBACKEND=Agg)
+        old = {k: os.environ.pop(k, None) for k in ("RELCOURSE_BOOK", "MPLBACKEND")}
         try:
             NotebookClient(nb, timeout=timeout, kernel_name="python3",
                            resources={"metadata": {"path": str(NOTEBOOKS)}}).execute()
         finally:
-            if old is not None:
-                os.environ["RELCOURSE_BOOK"] = old
+            os.environ.update({k: v for k, v in old.items() if v is not None})
         _CACHE[key] = nb
     return _CACHE[key]
 

@@ -34,6 +34,7 @@ def test_the_duplicate_check_catches_a_pyplot_figure_shown_twice(tmp_path, monke
         "f, axes = rcp.panel_grid(2)\naxes[0].plot([1, 0])\nf",
     )]
     monkeypatch.delenv("RELCOURSE_BOOK", raising=False)
+    monkeypatch.delenv("MPLBACKEND", raising=False)      # the inline backend, as in JupyterLab
     NotebookClient(nb, timeout=120, kernel_name="python3",
                    resources={"metadata": {"path": str(tmp_path)}}).execute()
     dups = _nbexec.duplicate_images(nb)
