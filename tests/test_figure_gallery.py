@@ -279,8 +279,10 @@ def _domains(fig):
     m = lay.margin
     iw, ih = W - m.l - m.r, H - m.t - m.b
     boxes = []
+    # the 2D axes some trace draws on (plotly lists an x axis in every layout)
+    used = {"xaxis" + (t.xaxis or "x")[1:] for t in fig.data if "xaxis" in t}
     for key in lay:
-        if key.startswith("xaxis"):
+        if key.startswith("xaxis") and key in used:
             ya = lay["yaxis" + key[5:]]
             dx, dy = lay[key].domain or (0, 1), ya.domain or (0, 1)
             boxes.append(("2d", m.l + dx[0] * iw, m.l + dx[1] * iw,
@@ -294,6 +296,8 @@ def _domains(fig):
 
 
 @pytest.mark.parametrize("make", PLOTLY, ids=[f.__name__ for f in PLOTLY])
+# plotly passes its default kaleido options even to the running server, which says so
+@pytest.mark.filterwarnings("ignore:The kopts argument is ignored:UserWarning")
 def test_plotly_gallery_figure(make, kaleido_server):
     fig = make()
     assert fig.layout.width and fig.layout.height, "a fixed size, so that panels are sized"

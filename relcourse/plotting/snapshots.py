@@ -211,7 +211,7 @@ def _strip2d(panels, body, plane, cols, observer, frame_observer, fig, title, me
         if c == 0:
             fig.layout[f"yaxis{sx}"].update(title=axis_label("xyz"[j]))
     # fixed pixel sizes: every panel px wide (the book column is ~760 px)
-    left, right, top, bottom, gap_y = 72, 18, 92, 58, 40
+    left, right, top, bottom, gap_y = 60, 12, 92, 58, 40   # 2 x 356 px panels: 798 px
     width = left + ncols * px + (ncols - 1) * 14 + right
     text = wrap_title(title if title is not None else _default_title(measured), width - 20)
     top += 20 * text.count("<br>")

@@ -15,6 +15,23 @@
 // opens the widget only once every trace is set.
 
 const CACHE = Symbol.for("relcourse.widgets.plotly-figure-module");
+const QUIET = Symbol.for("relcourse.widgets.anywidget-deadline-quiet");
+
+// anywidget rejects a model's `ready` promise 2 s after the model's creation if its module
+// has not been initialised by then, and nothing handles that rejection: an "Uncaught (in
+// promise)" error in the console, even though (for these figures, which need no anywidget
+// message) the figure is drawn and updated once the module runs. Mark that one rejection
+// handled; every other error still reaches the console.
+if (!globalThis[QUIET]) {
+  globalThis[QUIET] = true;
+  globalThis.addEventListener?.("unhandledrejection", (event) => {
+    const reason = event.reason;
+    if (reason instanceof Error && reason.message === "[anywidget] Failed to initialize model.") {
+      event.preventDefault();
+      console.debug("[relcourse] anywidget's 2 s deadline passed; the figure loads anyway");
+    }
+  });
+}
 
 const PY2JS = new Set([
   "_py2js_addTraces", "_py2js_deleteTraces", "_py2js_moveTraces", "_py2js_restyle",
