@@ -13,9 +13,17 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 import relcourse as rc
-from relcourse.exercises import WrongAnswer, check, seal
+from relcourse.exercises import WrongAnswer, check
 
 finite = st.floats(allow_nan=False, allow_infinity=False, width=64)
+
+
+def seal(value, **kw):
+    """Seal for a test exercise (the notebook and label of a made-up notebook)."""
+    from relcourse.exercises import seal as real_seal
+
+    return real_seal(value, notebook=kw.pop("notebook", "99_tests"),
+                     label=kw.pop("label", "nb99-ex1"), **kw)
 
 
 def _passes(capsys, answer, expected, **kw):
@@ -149,17 +157,23 @@ def test_no_solution_leak(e, factor):
 @given(hnp.arrays(np.float64, hnp.array_shapes(min_dims=0, max_dims=3, max_side=4),
                   elements=st.floats(width=64)))
 def test_seal_round_trips_exactly(arr):
-    from relcourse.exercises import _unseal
-
-    back = _unseal(seal(arr))
-    assert back.shape == arr.shape
-    assert np.array_equal(back, arr, equal_nan=True)
+    """The check accepts exactly the sealed array (atol = rtol = 0), nothing else."""
+    token = seal(arr)
+    check(arr, token, rtol=0.0)                    # NaN matches NaN, infinities themselves
+    finite_elements = np.isfinite(arr) & (arr != 0)
+    if np.any(finite_elements):
+        moved = arr.copy()
+        i = np.flatnonzero(finite_elements)[0]
+        with np.errstate(over="ignore"):
+            moved.flat[i] = np.nextafter(moved.flat[i], np.inf)   # one ulp off: wrong
+        with pytest.raises(WrongAnswer):
+            check(moved, token, rtol=0.0)
 
 
 def test_seal_hides_digits():
     for value in (2 / 3, 0.75, 6.08276253, 9.59406822):
         token = seal(value)
-        assert token.startswith("rc1:")
+        assert token.startswith("rc2:99_tests:nb99-ex1:")
         assert str(value)[:5] not in token
 
 
@@ -189,14 +203,14 @@ def test_bad_arguments(kwargs, pattern):
 
 
 def test_bad_expected():
-    with pytest.raises(ValueError, match="expected"):
+    with pytest.raises(ValueError, match=r"^token: "):
         check(1.0, "2/3")
-    with pytest.raises(ValueError, match="expected"):
-        check(1.0, "rc1:@@@")
-    with pytest.raises(ValueError, match="expected"):
+    with pytest.raises(ValueError, match=r"^token: "):
+        check(1.0, "rc2:@@@")
+    with pytest.raises(ValueError, match=r"^token: "):
         check(1.0, [1.0, "x"])
     # a bad expected is reported even while the answer is still the placeholder
-    with pytest.raises(ValueError, match="expected"):
+    with pytest.raises(ValueError, match=r"^token: "):
         check(..., "nope")
 
 
@@ -215,10 +229,11 @@ def test_core_layer_imports_only_numpy_and_stdlib():
             top |= {a.name.split(".")[0] for a in node.names}
         elif isinstance(node, ast.ImportFrom) and node.level == 0:
             top.add(node.module.split(".")[0])
-    assert top <= {"base64", "hashlib", "math", "struct", "numpy"}
+    assert top <= {"ast", "base64", "hashlib", "hmac", "math", "re", "secrets", "struct",
+                   "zlib", "numpy", "sympy"}
     assert tree.body[1].targets[0].id == "__all__"   # right after the docstring
 
 
 def test_complex_expected_is_an_author_error():
-    with pytest.raises(ValueError, match="expected: must be real"):
+    with pytest.raises(ValueError, match="token: must be real"):
         check(1.0, 1 + 1j)

@@ -9,7 +9,12 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from relcourse.exercises import WrongAnswer, check, seal
+from relcourse.exercises import WrongAnswer, check
+from relcourse.exercises import seal as _seal
+
+
+def seal(value):
+    return _seal(value, notebook="99_tests", label="nb99-ex1")
 
 BAD_EXPECTED = [None, [0.5, None], "0.5", b"0.5", True, np.array(["0.5"]), [True, 1.0],
                 np.array([0.5, "x"], dtype=object), 1 + 0j, [sp.Symbol("x")]]
@@ -35,10 +40,10 @@ BAD_ANSWERS = [
 
 @pytest.mark.parametrize("expected", BAD_EXPECTED, ids=repr)
 def test_invalid_expected_values_raise_value_error(expected):
-    with pytest.raises(ValueError, match=r"^expected: ") as info:
+    with pytest.raises(ValueError, match=r"^token: ") as info:
         check(0.5, expected)
     assert not isinstance(info.value, WrongAnswer)
-    with pytest.raises(ValueError, match=r"^expected: "):
+    with pytest.raises(ValueError, match=r"^token: "):
         check(..., expected)        # also while the cell is unanswered
 
 
