@@ -67,7 +67,7 @@ REQUIRED = [  # (name, regex on the level-2 heading), in order
 DROPDOWN = re.compile(r"^\s*:class:\s*.*\bdropdown\b")
 FOLDED_CODE = {"source_hidden": True, "outputs_hidden": True}
 FOLDED_MARKDOWN = {"source_hidden": True}
-TOKEN = re.compile(r"""["'](rc1:[A-Za-z0-9_-]+)["']""")
+TOKEN = re.compile(r"""["'](rc[12]:[A-Za-z0-9_.:-]+)["']""")
 MAX_BYTES = 1_000_000
 
 
