@@ -345,3 +345,18 @@ def test_numeric_kind_with_hand_tolerance(capsys):
         check("1.25", tok, rtol=1e-3, name="gamma")
     out = capsys.readouterr().out
     assert "✓ gamma: correct." in out and "not answered yet" in out
+
+
+@settings(max_examples=25, deadline=None)
+@given(roots=st.lists(st.integers(-3, 3), min_size=1, max_size=3),
+       k=st.integers(-3, 3).filter(bool), j=st.integers(0, 3))
+def test_symbolic_expanded_forms_pass_and_perturbed_ones_fail(roots, k, j):
+    """prod(beta + r) is its own expansion; adding k*beta**j (k != 0) makes it another
+    polynomial, which must be rejected (known by construction, not from the checker)."""
+    b = sp.Symbol("beta")
+    expected = sp.Mul(*[b + r for r in roots])
+    tok = token(expected, kind="symbolic")
+    check_symbolic(sp.expand(expected), tok, symbols="beta")
+    check_symbolic(str(sp.expand(expected)), tok, symbols="beta")
+    with pytest.raises(WrongAnswer):
+        check_symbolic(sp.expand(expected) + k * b**j, tok, symbols="beta")
