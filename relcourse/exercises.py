@@ -1217,8 +1217,8 @@ def check_prediction(prediction, token, *, rtol=0.1, atol=0.0, name="prediction"
     if options["rtol"] == 0 and options["atol"] == 0:
         raise ValueError("rtol: a prediction needs a tolerance > 0 (rtol or atol)")
     if _is_token(token):
-        key = tuple(token_info(token).values())[:2]
         verdict = _verdict("token", token, "number", prediction, _compare_numbers, options)
+        key = tuple(token_info(token).values())[:2]          # (notebook, label)
     else:
         key = (name,)
         expected = _strict_real_array("token", token, ValueError)

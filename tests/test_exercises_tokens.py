@@ -84,9 +84,9 @@ def test_byte_statistics_look_uniform_and_independent():
     # correlations between positions and between consecutive tokens: |r| ~ 1/sqrt(1000)
     corr = np.corrcoef(bodies.T)
     off = corr[~np.eye(n_pos, dtype=bool)]
-    assert np.max(np.abs(off)) < 0.16
+    assert np.max(np.abs(off)) < 0.2          # 6 sd: a false alarm about once in 10^6 runs
     lag = [np.corrcoef(bodies[:-1, k], bodies[1:, k])[0, 1] for k in range(n_pos)]
-    assert np.max(np.abs(lag)) < 0.16
+    assert np.max(np.abs(lag)) < 0.2
     # and the mean byte is that of uniform bytes (127.5, sd of the mean 2.3)
     assert abs(bodies.mean() - 127.5) < 3.0
 
