@@ -183,3 +183,27 @@ def test_course_notebooks_copy(tmp_path, capsys):
             assert path.read_text(encoding="utf-8") == before
     assert tool.main([str(copy)]) == 0
     assert "re-sealed 0 rc1 token(s)" in capsys.readouterr().out
+
+
+@pytest.mark.slow
+def test_migrated_template_runs_its_worked_solutions(tmp_path, capsys):
+    """End to end on a copy of notebooks/TEMPLATE.ipynb: after the migration, the notebook
+    runs in a fresh kernel, every worked solution's check passes against the re-sealed
+    token, and every answer cell says "not answered yet" (nothing raises)."""
+    from nbclient import NotebookClient
+
+    path = tmp_path / "TEMPLATE.ipynb"
+    shutil.copy(ROOT / "notebooks" / "TEMPLATE.ipynb", path)
+    assert tool.main([str(tmp_path)]) == 0
+    capsys.readouterr()
+    nb = nbformat.read(path, as_version=4)
+    assert "rc1:" not in path.read_text(encoding="utf-8")
+    n_checks = sum(cell.source.count("rc.exercises.check") for cell in nb.cells
+                   if cell.cell_type == "code" and "rc2:" in cell.source)
+    assert n_checks >= 2
+    NotebookClient(nb, timeout=300, kernel_name="python3",
+                   resources={"metadata": {"path": str(ROOT / "notebooks")}}).execute()
+    text = "".join(out.get("text", "") for cell in nb.cells if cell.cell_type == "code"
+                   and "rc2:" in cell.source for out in cell.outputs)
+    assert text.count("correct.") + text.count("not answered yet") == n_checks
+    assert text.count("not answered yet") >= 1 and text.count("correct.") >= 1
