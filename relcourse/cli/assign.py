@@ -29,8 +29,11 @@ def add_parser(sub):
         "...`) except their comments and auto-checks, outputs cleared. The originals are not "
         "touched; nothing is written unless every notebook could be converted.",
     )
-    assign.add_argument("--out", required=True, metavar="DIR", type=OutputDir(),
+    assign.add_argument("--out", metavar="DIR", type=OutputDir(),
                         help="folder to write to (created if missing; not an existing file)")
+    assign.add_argument("--nbgrader", metavar="DIR", type=OutputDir(), default=None,
+                        help="also (or instead) write an nbgrader course directory to DIR: "
+                        "nbgrader_config.py and source/<notebook stem>/<notebook>.ipynb")
     assign.add_argument("--notebooks", metavar="DIR", default=None,
                         help="the notebooks folder (default: ./notebooks or the repository's)")
     assign.add_argument("--force", action="store_true",
@@ -258,12 +261,19 @@ def run(args):
     import nbformat
 
     notebooks = find_dir("notebooks", args.notebooks)
-    target = args.out.resolve()
-    if target == notebooks:
-        raise CLIError("--out must not be the notebooks folder itself (originals stay)", code=2)
     nbs = course_notebooks(notebooks)
     if not nbs:
         raise CLIError(f"no course notebooks (NN_*.ipynb) in {notebooks}", code=1)
+    if args.nbgrader is not None or args.out is None:
+        from . import _nbgrader
+        if args.nbgrader is None:
+            raise CLIError("give --out DIR (student notebooks) or --nbgrader DIR", code=2)
+        _nbgrader.run(args, notebooks, nbs)
+        if args.out is None:
+            return 0
+    target = args.out.resolve()
+    if target == notebooks:
+        raise CLIError("--out must not be the notebooks folder itself (originals stay)", code=2)
     clash = [p.name for p in nbs if (target / p.name).exists()]
     if clash and not args.force:
         raise CLIError(
