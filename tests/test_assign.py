@@ -277,7 +277,8 @@ def test_a_failure_leaves_earlier_student_versions_as_they_were(tmp_path, capsys
     (src / "01_a.ipynb").write_text((src / "01_a.ipynb").read_text().replace("half", "HALF"))
     assert main(["assign", "--out", str(out), "--notebooks", str(src), "--force"]) == 1
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "02_b.ipynb: solution-start 't-ex2' has no matching" in err
+    assert err.count("\n") == 1
+    assert "02_b.ipynb, cell 9: {solution-start} 't-ex2' has no {solution-end}" in err
     assert _digest(out) == before                # 01_a.ipynb was not rewritten either
 
 

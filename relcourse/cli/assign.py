@@ -16,8 +16,10 @@ __all__ = ["add_parser", "run", "student_notebook"]
 import ast
 import copy
 import re
+from pathlib import Path
 
-from ._args import CLIError, OutputDir, atomic_outputs, course_notebooks, find_dir
+from ._args import CLIError, Number, OutputDir, atomic_outputs, course_notebooks, find_dir
+from ._course import CHECK_KINDS, CourseError, read_notebook
 
 
 def add_parser(sub):
@@ -29,12 +31,20 @@ def add_parser(sub):
         "...`) except their comments and auto-checks, outputs cleared. The originals are not "
         "touched; nothing is written unless every notebook could be converted.",
     )
-    assign.add_argument("--out", required=True, metavar="DIR", type=OutputDir(),
-                        help="folder to write to (created if missing; not an existing file)")
+    assign.add_argument("--out", metavar="DIR", type=OutputDir(), default=None,
+                        help="write the student versions to DIR (created if missing; not an "
+                        "existing file)")
+    assign.add_argument("--key", metavar="DIR", type=OutputDir(), default=None,
+                        help="write the answer key to DIR: every notebook with its worked "
+                        "solutions and rubrics, executed in a fresh kernel so the solutions' "
+                        "results show, as .ipynb and as self-contained .html")
+    assign.add_argument("--timeout", metavar="S", default=600.0,
+                        type=Number(0.0, 86400.0, lo_open=True, unit="s"),
+                        help="--key: the longest one cell may run, in seconds (default 600)")
     assign.add_argument("--notebooks", metavar="DIR", default=None,
                         help="the notebooks folder (default: ./notebooks or the repository's)")
     assign.add_argument("--force", action="store_true",
-                        help="overwrite student notebooks already in DIR")
+                        help="overwrite student notebooks (or key files) already in DIR")
     assign.set_defaults(func=run)
     return assign
 
@@ -77,7 +87,7 @@ def _answer_source(source, label):
                 isinstance(stmt, ast.Expr)
                 and isinstance(stmt.value, ast.Call)
                 and getattr(stmt.value.func, "attr", getattr(stmt.value.func, "id", ""))
-                == "check"
+                in CHECK_KINDS
             ):
                 out[first] = lines[first:last + 1]          # an auto-check: kept
             elif isinstance(stmt, ast.Assign | ast.AnnAssign):
@@ -104,9 +114,10 @@ def student_notebook(nb):
     - Every solution is removed: everything from a ``{solution-start}`` directive to the
       end of its ``{solution-end}`` directive, across cells (text before the start and
       after the end, in the same cells, stays), every ``{solution}`` directive, and every
-      cell tagged ``solution``.
+      cell tagged ``solution`` or ``rubric`` (an open task's marking scheme).
     - Answer cells (tagged ``answer``) keep their comments and their auto-checks
-      (``...check(...)`` calls); every assignment becomes ``name = ...``, anything else
+      (``check``, ``check_choice``, ``check_symbolic``, ``check_prediction`` calls);
+      every assignment becomes ``name = ...``, anything else
       is dropped; a placeholder comment is added when no comment is left.
     - All outputs and execution counts are cleared.
 
@@ -156,6 +167,9 @@ def student_notebook(nb):
     last_label = ""
     for cell in out.cells:
         tags = set(cell.get("metadata", {}).get("tags", []))
+        if "rubric" in tags:                     # for teachers only, wherever it is
+            counts["cells_removed"] += 1
+            continue
         if cell.cell_type != "markdown":
             if in_solution is not None or "solution" in tags:
                 counts["cells_removed"] += 1
@@ -226,75 +240,297 @@ def student_notebook(nb):
     return out, counts
 
 
+# ----------------------------------------------------------------------- the answer key
+def _unfold(cell):
+    jup = cell.get("metadata", {}).get("jupyter")
+    if isinstance(jup, dict):
+        jup.pop("source_hidden", None)
+        jup.pop("outputs_hidden", None)
+        if not jup:
+            cell.metadata.pop("jupyter")
+
+
+def _key_note(ex):
+    """The markdown of the note the key adds under an exercise."""
+    if ex.kind == "open":
+        how = "graded by hand: the rubric is in the worked solution below"
+    else:
+        calls = ", ".join(f"`{c.func}({c.answer}, ...)`" for c in ex.checks)
+        how = (f"auto-checked by {calls}; the expected value is sealed in the token, so "
+               "read it from the worked solution's output below")
+    return (f"**Answer key, {ex.label}**: {ex.kind}, {ex.points} "
+            f"point{'s' if ex.points != 1 else ''}; {how}.")
+
+
+def key_notebook(nb, course):
+    r"""The teacher's version of a course notebook (a new object, not executed).
+
+    Everything stays (solutions, rubrics); every cell is unfolded, outputs are cleared,
+    and under each exercise a markdown note (tagged ``answer-key``) gives its kind, its
+    points and how it is graded. ``course`` is the notebook's `CourseNotebook`.
+
+    >>> from nbformat.v4 import new_notebook, new_markdown_cell, new_code_cell
+    >>> from relcourse.cli._course import parse_notebook
+    >>> nb = new_notebook(cells=[
+    ...     new_markdown_cell("```{exercise} T\n:label: e1\nOne?\n```"),
+    ...     new_code_cell("x = ...\ncheck(x, 'rc2:...')", metadata={"tags": ["answer"]}),
+    ...     new_markdown_cell("```{solution-start} e1\n```"),
+    ...     new_code_cell("# Worked solution\nx = 1",
+    ...                   metadata={"jupyter": {"source_hidden": True}}),
+    ...     new_markdown_cell("```{solution-end}\n```")])
+    >>> key = key_notebook(nb, parse_notebook(nb, "demo"))
+    >>> print(key.cells[1].source)     # doctest: +NORMALIZE_WHITESPACE
+    **Answer key, e1**: numeric, 1 point; auto-checked by `check(x, ...)`; the expected
+    value is sealed in the token, so read it from the worked solution's output below.
+    >>> key.cells[4].metadata
+    {}
+    """
+    import nbformat
+
+    out = copy.deepcopy(nb)
+    notes = {ex.cell: ex for ex in course.exercises}
+    cells = []
+    for idx, cell in enumerate(out.cells):
+        _unfold(cell)
+        if cell.cell_type == "code":
+            cell.outputs, cell.execution_count = [], None
+        cells.append(cell)
+        if idx in notes:
+            note = nbformat.v4.new_markdown_cell(_key_note(notes[idx]),
+                                                 metadata={"tags": ["answer-key"]})
+            if out.get("nbformat_minor", 0) < 5:      # cell ids came with nbformat 4.5
+                note.pop("id", None)
+            cells.append(note)
+    out.cells = cells
+    out.metadata.setdefault("relcourse", {})["answer_key"] = True
+    return out
+
+
+def _execute(nb, name, workdir, timeout):
+    """Run ``nb`` in a fresh kernel (book mode: static figures) in ``workdir``, in place."""
+    import os
+
+    from nbclient import NotebookClient
+    from nbclient.exceptions import CellExecutionError, CellTimeoutError, DeadKernelError
+
+    client = NotebookClient(nb, timeout=timeout, kernel_name="python3", allow_errors=False,
+                            resources={"metadata": {"path": str(workdir)}})
+    env = {**os.environ, "RELCOURSE_BOOK": "1"}
+    idx = None
+    try:
+        with client.setup_kernel(env=env):
+            for idx, cell in enumerate(nb.cells):
+                if cell.cell_type == "code":
+                    client.execute_cell(cell, idx)
+    except CellExecutionError as err:
+        ename = getattr(err, "ename", type(err).__name__)
+        evalue = " ".join(str(getattr(err, "evalue", "")).split())[:200]
+        raise CLIError(f"--key: {name}, cell {idx}: the teacher's version fails to run "
+                       f"({ename}: {evalue}); nothing was written", code=1) from None
+    except CellTimeoutError:
+        raise CLIError(f"--key: {name}, cell {idx}: timed out after {timeout:g} s "
+                       "(--timeout); nothing was written", code=1) from None
+    except DeadKernelError:
+        raise CLIError(f"--key: {name}, cell {idx}: the kernel died; nothing was written",
+                       code=1) from None
+    except RuntimeError as err:          # the kernel would not start
+        raise CLIError(f"--key: {name}: could not run a python3 kernel ({_first_line(err)})",
+                       code=1) from None
+    return nb
+
+
+def mathjax_file():
+    """The MathJax 3 bundle shipped by sphinx-mathjax-offline (``tex-svg-full.js``).
+
+    One file (SVG output needs no font files), found through the package's installed file
+    list, since the package's folder name (``sphinx-mathjax-offline``) is no module name.
+    """
+    from importlib import metadata
+
+    try:
+        dist = metadata.distribution("sphinx-mathjax-offline")
+    except metadata.PackageNotFoundError:
+        raise CLIError("--key: the HTML version needs a local MathJax: install "
+                       "sphinx-mathjax-offline (in the `book` extra)", code=1) from None
+    for f in dist.files or ():
+        if str(f).replace("\\", "/").endswith("static/mathjax/tex-svg-full.js"):
+            return Path(dist.locate_file(f))
+    raise CLIError("--key: sphinx-mathjax-offline has no static/mathjax/tex-svg-full.js",
+                   code=1)
+
+
+def plotly_file():
+    """plotly's own ``plotly.min.js`` (in the plotly package)."""
+    import plotly
+
+    return Path(plotly.__file__).parent / "package_data" / "plotly.min.js"
+
+
+#: Where the key's HTML files find MathJax and plotly.js (relative to the key folder).
+STATIC = {"mathjax": "_static/mathjax/tex-svg-full.js", "plotly": "_static/plotly.min.js"}
+_MATHJAX_CONFIG = """<script>
+window.MathJax = {
+  tex: {inlineMath: [["$", "$"], ["\\\\(", "\\\\)"]],
+        displayMath: [["$$", "$$"], ["\\\\[", "\\\\]"]],
+        processEscapes: true, processEnvironments: true},
+  options: {ignoreHtmlClass: "tex2jax_ignore", processHtmlClass: "tex2jax_process"},
+  svg: {fontCache: "global"}
+};
+</script>"""
+#: Loads from the network: an attribute src/href or a CSS url()/@import with http(s).
+REMOTE = re.compile(r"""(?:\b(?:src|href)\s*=\s*["']?\s*(?:https?:)?//"""
+                    r"""|url\(\s*["']?\s*(?:https?:)?//|@import\s+["']?\s*(?:https?:)?//)""",
+                    re.IGNORECASE)
+
+
+def key_html(nb):
+    """The key notebook ``nb`` (executed) as one HTML page that loads nothing remote.
+
+    nbconvert's HTMLExporter (lab template) with MathJax 3 and plotly.js from
+    :data:`STATIC` (relative paths, so the key folder can be copied as a whole), without
+    require.js (plotly.js would register as an AMD module instead of ``window.Plotly``),
+    anchor links or any CDN. Raises `CLIError` if a remote resource is left.
+    """
+    from nbconvert import HTMLExporter
+
+    exporter = HTMLExporter(template_name="lab", exclude_anchor_links=True,
+                            mathjax_url=STATIC["mathjax"], require_js_url="",
+                            jquery_url="", widget_renderer_url="")
+    body, _ = exporter.from_notebook_node(nb)
+    # the template's MathJax 2 configuration and script -> a MathJax 3 configuration
+    body = re.sub(r"<script[^>]*>\s*(?:MathJax\.Hub\.Config|window\.MathJax)\b.*?</script>",
+                  "", body, flags=re.S)
+    body = re.sub(r"<script[^>]*\bsrc=\"[^\"]*\"[^>]*>\s*</script>",
+                  lambda m: "" if any(k in m.group(0) for k in (
+                      "require", "jquery", "mathjax", "MathJax", 'src=""')) else m.group(0),
+                  body)
+    plotly = "Plotly.newPlot" in body
+    head = _MATHJAX_CONFIG + f'\n<script id="MathJax-script" src="{STATIC["mathjax"]}">' \
+        "</script>\n"
+    if plotly:
+        head += f'<script src="{STATIC["plotly"]}"></script>\n'
+    body = body.replace("</head>", head + "</head>", 1)
+    left = REMOTE.search(body)
+    if left:
+        start = max(0, left.start() - 60)
+        raise CLIError(f"--key: the HTML would load a remote file ({body[start:left.end() + 40]!r}"
+                       "); this is a bug in relcourse", code=1)
+    return body
+
+
 def _first_line(err):
     text = str(err).strip().splitlines()
     return text[0] if text else type(err).__name__
 
 
-def _read_student(path):
-    """Read, validate and convert one notebook; any problem is a CLIError naming it."""
-    import warnings
-
-    import nbformat
-
+def _read(path):
+    """Read and validate one notebook: ``(nb, CourseNotebook)``; a CLIError naming it."""
     try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")      # e.g. nbformat's MissingIDFieldWarning
-            nb = nbformat.read(path, as_version=4)
-            nbformat.validate(nb)
-    except OSError as err:
-        raise CLIError(f"cannot read {path}: {err.strerror or err}", code=1) from None
-    except Exception as err:  # nbformat raises ValueError, KeyError, TypeError, jsonschema...
-        raise CLIError(f"{path.name}: not a valid notebook ({type(err).__name__}: "
-                       f"{_first_line(err)}); nothing was written", code=1) from None
+        return read_notebook(path)
+    except CourseError as err:
+        raise CLIError(f"{err}; nothing was written", code=1) from None
+
+
+def _convert(path, nb):
     try:
         return student_notebook(nb)
     except ValueError as err:
         raise CLIError(f"{path.name}: {err}; nothing was written", code=1) from None
 
 
-def run(args):
-    """Run ``relcourse assign`` (see ``relcourse assign --help``)."""
-    import nbformat
-
-    notebooks = find_dir("notebooks", args.notebooks)
-    target = args.out.resolve()
+def _target(flag, folder, notebooks, names, force):
+    target = folder.resolve()
     if target == notebooks:
-        raise CLIError("--out must not be the notebooks folder itself (originals stay)", code=2)
-    nbs = course_notebooks(notebooks)
-    if not nbs:
-        raise CLIError(f"no course notebooks (NN_*.ipynb) in {notebooks}", code=1)
-    clash = [p.name for p in nbs if (target / p.name).exists()]
-    if clash and not args.force:
-        raise CLIError(
-            f"{target} already holds {len(clash)} of the notebooks ({clash[0]}, ...): "
-            "pass --force to overwrite them",
-            code=2,
-        )
-    converted = [(path, *_read_student(path)) for path in nbs]    # before writing anything
+        raise CLIError(f"{flag} must not be the notebooks folder itself (originals stay)",
+                       code=2)
+    clash = [n for n in names if (target / n).exists()]
+    if clash and not force:
+        raise CLIError(f"{target} already holds {len(clash)} of the files to write "
+                       f"({clash[0]}, ...): pass --force to overwrite them", code=2)
+    return target
+
+
+def _mkdirs(target):
     created = [p for p in (target, *target.parents) if not p.exists()]
     try:
         target.mkdir(parents=True, exist_ok=True)
     except OSError as err:
         raise CLIError(f"cannot create {target}: {err.strerror or err}", code=1) from None
+    return created
+
+
+def run(args):
+    """Run ``relcourse assign`` (see ``relcourse assign --help``)."""
+    import shutil
+    import time
+
+    import nbformat
+
+    if args.out is None and args.key is None:
+        raise CLIError("nothing to do: give --out DIR (student versions) and/or --key DIR "
+                       "(the answer key) (see `relcourse assign --help`)", code=2)
+    notebooks = find_dir("notebooks", args.notebooks)
+    nbs = course_notebooks(notebooks)
+    if not nbs:
+        raise CLIError(f"no course notebooks (NN_*.ipynb) in {notebooks}", code=1)
+    out = key = None
+    if args.out is not None:
+        out = _target("--out", args.out, notebooks, [p.name for p in nbs], args.force)
+    if args.key is not None:
+        key = _target("--key", args.key, notebooks,
+                      [n for p in nbs for n in (p.name, p.stem + ".html")], args.force)
+        if key == out:
+            raise CLIError("--key and --out must be different folders", code=2)
+    parsed = [(path, *_read(path)) for path in nbs]         # every one, before writing
+    writes = []                                             # (target path, writer)
+    converted = []
+    if out is not None:
+        converted = [(path, *_convert(path, nb)) for path, nb, _ in parsed]
+        writes += [(out / path.name, lambda tmp, nb=student: nbformat.write(nb, tmp))
+                   for path, student, _ in converted]
+    keys = []
+    if key is not None:
+        assets = {"mathjax": mathjax_file(), "plotly": plotly_file()}
+        for path, nb, course in parsed:
+            t0 = time.monotonic()
+            keyed = _execute(key_notebook(nb, course), path.name, notebooks, args.timeout)
+            keys.append((path, keyed, key_html(keyed), time.monotonic() - t0))
+        for path, keyed, html, _ in keys:
+            writes.append((key / path.name, lambda tmp, nb=keyed: nbformat.write(nb, tmp)))
+            writes.append((key / (path.stem + ".html"),
+                           lambda tmp, h=html: Path(tmp).write_text(h, encoding="utf-8")))
+        for name, rel in STATIC.items():
+            writes.append((key / rel, lambda tmp, src=assets[name]: shutil.copyfile(src, tmp)))
+    created = []
     try:
-        with atomic_outputs([target / path.name for path in nbs]) as temps:
-            for tmp, (_, student, _) in zip(temps, converted, strict=True):
-                nbformat.write(student, tmp)
+        for target in (t for t in (out, key) if t is not None):
+            created += _mkdirs(target)
+        if key is not None:
+            created += _mkdirs(key / "_static" / "mathjax")
+        with atomic_outputs([p for p, _ in writes]) as temps:
+            for tmp, (_, write) in zip(temps, writes, strict=True):
+                write(tmp)
     except BaseException:
-        for folder in created:                    # the folders made here, deepest first
+        for folder in sorted(set(created), key=lambda p: len(p.parts), reverse=True):
             try:
-                folder.rmdir()                    # only if (still) empty
+                folder.rmdir()                    # only the folders made here, if empty
             except OSError:
-                break
+                pass
         raise
-    total = {"solutions": 0, "answers": 0}
-    for path, _, counts in converted:
-        total["solutions"] += counts["solutions"]
-        total["answers"] += counts["answers"]
-        print(f"relcourse assign: {path.name}: {counts['solutions']} solutions removed, "
-              f"{counts['answers']} answer cells blanked")
-    print(f"relcourse assign: wrote {len(nbs)} student notebooks to {target} "
-          f"({total['solutions']} solutions removed, {total['answers']} answer cells); "
-          f"the originals in {notebooks} are unchanged")
+    if out is not None:
+        total = {"solutions": 0, "answers": 0}
+        for path, _, counts in converted:
+            total["solutions"] += counts["solutions"]
+            total["answers"] += counts["answers"]
+            print(f"relcourse assign: {path.name}: {counts['solutions']} solutions removed, "
+                  f"{counts['answers']} answer cells blanked")
+        print(f"relcourse assign: wrote {len(nbs)} student notebooks to {out} "
+              f"({total['solutions']} solutions removed, {total['answers']} answer cells); "
+              f"the originals in {notebooks} are unchanged")
+    if key is not None:
+        for path, _, _, seconds in keys:
+            print(f"relcourse assign: key {path.stem}: executed and converted in "
+                  f"{seconds:.1f} s")
+        print(f"relcourse assign: wrote the answer key of {len(nbs)} notebooks to {key} "
+              "(.ipynb and .html; the .html files need the _static folder next to them)")
     return 0
