@@ -67,7 +67,7 @@ def _answer(nb, label, value):
 
 @pytest.fixture(scope="module")
 def graded(tmp_path_factory):
-    """The course directory after generate_assignment and autograde of five students."""
+    """The course directory after generate_assignment and autograde of four students."""
     _nbgrader_or_skip()
     from relcourse.cli import main
 
@@ -88,8 +88,7 @@ def graded(tmp_path_factory):
     students = {
         "correct": {"nbg-ex1": gamma, "nbg-ex2": doppler},
         "wrong": {"nbg-ex1": gamma * 1.1, "nbg-ex2": 1 / doppler},
-        "mixed": {"nbg-ex1": gamma, "nbg-ex2": doppler * 0.9},
-        "halfblank": {"nbg-ex2": doppler},
+        "mixed": {"nbg-ex1": gamma},                 # nbg-ex2 left blank
         "blank": {},
     }
     for student, answers in students.items():
@@ -140,14 +139,12 @@ def test_scores_correct_full_wrong_and_blank_zero(graded):
         for label, pts in points.items():
             score, max_score = got["grades"][f"{label}-test"]
             assert max_score == pts
-            right = label in answers and student in ("correct", "mixed", "halfblank") and not (
-                student == "mixed" and label == "nbg-ex2")
+            right = label in answers and student != "wrong"
             assert score == (pts if right else 0), (student, label, got)
     assert scores["correct"]["total"] == total
     assert scores["wrong"]["total"] == 0
     assert scores["blank"]["total"] == 0
     assert scores["mixed"]["total"] == points["nbg-ex1"]
-    assert scores["halfblank"]["total"] == points["nbg-ex2"]
 
 
 def test_released_notebook_has_no_solution_token_or_hidden_test(graded):

@@ -285,84 +285,30 @@ def write_course(target, converted):
     return paths
 
 
-# -- the exercise model -------------------------------------------------------------------
-# The course model (relcourse.cli._course, parse_notebook) is the one parser of the teaching
-# tools; until it is in this branch, a minimal stand-in with the same attributes is used.
-def _parse(nb, name):
-    try:
-        from ._course import parse_notebook
-    except ImportError:
-        return _minimal_parse(nb, name)
-    return parse_notebook(nb, name)
-
-
-def _minimal_parse(nb, name):
-    from types import SimpleNamespace as NS
-
-    fence = re.compile(r"^\s*(`{3,}|:{3,})\{(?P<name>[\w-]+)\}(?P<arg>.*)$", re.M)
-    exercises, current, sol = [], None, None
-    for i, cell in enumerate(nb.cells):
-        tags = set(cell.get("metadata", {}).get("tags", []))
-        found = fence.findall(cell.source) if cell.cell_type == "markdown" else []
-        names = [f[1] for f in found]
-        if "exercise" in names:
-            label = re.search(r":label:\s*(\S+)", cell.source).group(1)
-            meta = cell.metadata.get("relcourse", {})
-            current = NS(label=label, kind=meta.get("kind"), points=meta.get("points", 1),
-                         cell=i, answer_cells=[], solution_cells=[], solution_start=None,
-                         solution_end=None, rubric_cells=[], checks=[])
-            exercises.append(current)
-        elif "solution-start" in names:
-            sol = current
-            sol.solution_start = i
-        elif "solution-end" in names:
-            sol.solution_end, sol = i, None
-        elif sol is not None:
-            (sol.rubric_cells if "rubric" in tags else sol.solution_cells).append(i)
-        elif "answer" in tags and current is not None:
-            current.answer_cells.append(i)
-            if cell.cell_type == "code":
-                for node in ast.walk(ast.parse(cell.source)):
-                    if isinstance(node, ast.Call) and getattr(
-                            node.func, "attr", getattr(node.func, "id", "")) in _CHECK_FUNCS:
-                        kw = {k.arg: k.value for k in node.keywords}
-                        current.checks.append(NS(
-                            source=ast.get_source_segment(cell.source, node),
-                            answer=ast.get_source_segment(cell.source, node.args[0]),
-                            name=getattr(kw.get("name"), "value", None)))
-    for ex in exercises:
-        ex.kind = ex.kind or ("numeric" if ex.checks else "open")
-    return NS(name=assignment_name(name), exercises=exercises)
-
-
 # -- the command ----------------------------------------------------------------------------
-def run(args, notebooks, paths):
-    """``relcourse assign --nbgrader DIR``: convert every notebook, then write them all."""
-    import warnings
+def run(target, notebooks, parsed, *, force=False):
+    """``relcourse assign --nbgrader DIR``: convert every notebook, then write them all.
 
-    import nbformat
-
+    ``parsed`` is a list of ``(path, nb, CourseNotebook)`` (``_course.read_notebook``),
+    already validated. Notebooks without exercises get no assignment.
+    """
     from ._args import CLIError
 
-    target = args.nbgrader.resolve()
+    target = target.resolve()
     if target == notebooks:
         raise CLIError("--nbgrader must not be the notebooks folder itself", code=2)
     converted, totals = [], []
-    for path in paths:
-        try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")      # e.g. nbformat's MissingIDFieldWarning
-                nb = nbformat.read(path, as_version=4)
-            course = _parse(nb, path.name)
-            nbg, counts = nbgrader_notebook(nb, course)
-        except (OSError, ValueError) as err:
-            raise CLIError(f"{path.name}: {err}; nothing was written", code=1) from None
+    for path, nb, course in parsed:
         if not course.exercises:
             continue
+        try:
+            nbg, counts = nbgrader_notebook(nb, course)
+        except ValueError as err:
+            raise CLIError(f"{path.name}: {err}; nothing was written", code=1) from None
         converted.append((assignment_name(path), nbg))
         totals.append(counts)
     existing = [stem for stem, _ in converted if (target / "source" / stem).exists()]
-    if existing and not args.force:
+    if existing and not force:
         raise CLIError(f"{target} already holds the assignment {existing[0]} (and "
                        f"{len(existing) - 1} more): pass --force to overwrite", code=2)
     try:
