@@ -54,11 +54,15 @@ def _points(nb):
 
 
 def _answer(nb, label, value):
-    """Fill in the answer cell of exercise ``label`` (``name = ...`` -> ``name = value``)."""
+    """Fill in the answer cell of exercise ``label`` (``name = ...`` -> ``name = value``;
+    a markdown answer: ``value`` appended)."""
     for cell in nb["cells"]:
         meta = cell["metadata"].get("nbgrader", {})
         if meta.get("grade_id") == f"{label}-answer":
             src = "".join(cell["source"])
+            if cell["cell_type"] == "markdown":
+                cell["source"] = src.rstrip() + "\n\n" + value
+                return
             assert src.count(" = ...") == 1, src
             cell["source"] = src.replace(" = ...", f" = {value!r}")
             return
@@ -85,10 +89,12 @@ def graded(tmp_path_factory):
 
     gamma = 1 / math.sqrt(1 - 0.6**2)              # beta = 0.6
     doppler = math.sqrt((1 + 0.6) / (1 - 0.6))
-    students = {
-        "correct": {"nbg-ex1": gamma, "nbg-ex2": doppler},
-        "wrong": {"nbg-ex1": gamma * 1.1, "nbg-ex2": 1 / doppler},
-        "mixed": {"nbg-ex1": gamma},                 # nbg-ex2 left blank
+    essay = "Light from the far end left earlier, so the photo mixes emission times."
+    students = {       # nbg-ex3: a rod photographed side-on shows L/gamma (choice B)
+        "correct": {"nbg-ex1": gamma, "nbg-ex2": doppler, "nbg-ex3": "B", "nbg-ex4": essay},
+        "wrong": {"nbg-ex1": gamma * 1.1, "nbg-ex2": 1 / doppler, "nbg-ex3": "A",
+                  "nbg-ex4": "It does."},
+        "mixed": {"nbg-ex1": gamma},                 # the others left blank
         "blank": {},
     }
     for student, answers in students.items():
@@ -123,7 +129,8 @@ with Gradebook("sqlite:///" + db, course_id="relcourse") as gb:
         sub = gb.find_submission(assignment, student.id)
         nb = sub.notebooks[0]
         out[student.id] = {"total": sub.score, "max": sub.max_score,
-                           "grades": {g.name: [g.score, g.max_score] for g in nb.grades}}
+                           "grades": {g.name: [g.score, g.max_score, g.needs_manual_grade]
+                                      for g in nb.grades}}
 print(json.dumps(out))
 """
 
@@ -131,17 +138,22 @@ print(json.dumps(out))
 def test_scores_correct_full_wrong_and_blank_zero(graded):
     points, scores = graded["points"], graded["scores"]
     assert set(scores) == set(graded["students"])
-    total = sum(points.values())
-    assert points == {"nbg-ex1": 1, "nbg-ex2": 2}          # the fixture's metadata
+    assert points == {"nbg-ex1": 1, "nbg-ex2": 2, "nbg-ex3": 1, "nbg-ex4": 2}  # metadata
+    checked = ("nbg-ex1", "nbg-ex2", "nbg-ex3")
     for student, answers in graded["students"].items():
         got = scores[student]
-        assert got["max"] == total, student
-        for label, pts in points.items():
-            score, max_score = got["grades"][f"{label}-test"]
-            assert max_score == pts
+        assert got["max"] == sum(points.values()), student
+        for label in checked:
+            score, max_score, manual = got["grades"][f"{label}-test"]
+            assert max_score == points[label] and not manual
             right = label in answers and student != "wrong"
-            assert score == (pts if right else 0), (student, label, got)
-    assert scores["correct"]["total"] == total
+            assert score == (points[label] if right else 0), (student, label, got)
+        # the open task: graded by hand when answered; a blank one scores 0 automatically
+        score, max_score, manual = got["grades"]["nbg-ex4-answer"]
+        assert max_score == points["nbg-ex4"]
+        assert manual == ("nbg-ex4" in answers), (student, got)
+        assert not score
+    assert scores["correct"]["total"] == sum(points[k] for k in checked)
     assert scores["wrong"]["total"] == 0
     assert scores["blank"]["total"] == 0
     assert scores["mixed"]["total"] == points["nbg-ex1"]
@@ -150,6 +162,8 @@ def test_scores_correct_full_wrong_and_blank_zero(graded):
 def test_released_notebook_has_no_solution_token_or_hidden_test(graded):
     text = graded["release_text"]
     for secret in ("SOLUTION-CODE-ONE", "SOLUTION-CODE-TWO", "SOLUTION-TEXT-ONE",
+                   "SOLUTION-CODE-THREE", "RUBRIC-TEXT-FOUR", "SOLUTION-TEXT-FOUR", "Rubric",
+                   "check_choice",
                    "rc1:", "rc2:", "BEGIN HIDDEN TESTS", "BEGIN SOLUTION", "exercises.check",
                    "np.sqrt", "Worked solution", "solution-start"):
         assert secret not in text, secret
@@ -160,7 +174,7 @@ def test_released_notebook_has_no_solution_token_or_hidden_test(graded):
     answers = [c for c in graded["released"]["cells"]
                if c["metadata"].get("nbgrader", {}).get("solution")]
     assert ["".join(c["source"]).strip().splitlines()[-1] for c in answers] == [
-        "gamma = ...", "doppler = ..."]
+        "gamma = ...", "doppler = ...", "choice = ...", "Write your answer here."]
     for cell in graded["released"]["cells"]:       # everything else is read-only
         meta = cell["metadata"].get("nbgrader", {})
         assert meta.get("solution") or meta.get("locked"), cell["source"]

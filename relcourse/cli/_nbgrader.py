@@ -31,13 +31,14 @@ nbgrader cells; every other cell is read-only (nbgrader "locked": autograde rest
 - an **open** task: each answer cell becomes a *manually graded answer* with the
   exercise's points (split over several answer cells); the rubric and the worked solution go
   between ``### BEGIN SOLUTION`` and ``### END SOLUTION`` in it, so the teacher's notebook
-  shows them and the student sees "YOUR ANSWER HERE".
+  shows them and the student sees the answer cell's own prompt.
 - the ``{solution-start}`` ... ``{solution-end}`` cells themselves are dropped (their content
   is in the answer cell's solution region).
 
-The released answer cell ends where the solution region was (nbgrader's code stub is set
-to an empty line in ``nbgrader_config.py``, instead of its default ``raise
-NotImplementedError()``, because the placeholder ``name = ...`` is already there).
+The released answer cell ends where the solution region was: nbgrader's code and text
+stubs are set to an empty line in ``nbgrader_config.py`` (instead of its default ``raise
+NotImplementedError()`` and "YOUR ANSWER HERE"), because the placeholder ``name = ...`` or
+the open task's prompt is already there.
 """
 
 __all__ = [
@@ -75,7 +76,7 @@ c.CourseDirectory.db_url = "sqlite:///" + os.path.join(_here, "gradebook.db")
 # The answer cells keep their placeholder (`name = ...`) before the solution region, so the
 # released cell needs no stub (nbgrader's default is `raise NotImplementedError()`).
 c.ClearSolutions.code_stub = {"python": ""}
-c.ClearSolutions.text_stub = "YOUR ANSWER HERE"
+c.ClearSolutions.text_stub = ""     # an open task's answer cell keeps its own prompt
 # Course notebooks render figures: give a cell more than nbgrader's default 30 s.
 c.Execute.timeout = 300
 '''
@@ -231,10 +232,18 @@ def nbgrader_notebook(nb, course):
         gid = unique(f"{ex.label}-answer" + (f"-{k + 1}" if k else ""))
         if ex.kind == "open":
             code = cell.cell_type == "code"
-            sol_cells = list(dict.fromkeys((*ex.rubric_cells, *ex.solution_cells)))
+            sol_cells = list(ex.solution_cells)
             parts = [cell.source.rstrip("\n"), BEGIN_SOLUTION]
             if k == 0:
-                parts.append(_solution_text(nb, sol_cells, code=code))
+                rubric = _solution_text(nb, ex.rubric_cells, code=code)
+                model = _solution_text(nb, [j for j in sol_cells if j not in ex.rubric_cells],
+                                       code=code)
+                if rubric:
+                    parts.append(_as_comments("Rubric: " + rubric) if code
+                                 else "**Rubric (for the grader):** " + rubric)
+                if model:
+                    parts.append(_as_comments("Model answer: " + model) if code
+                                 else "**Model answer:** " + model)
             parts.append(END_SOLUTION)
             cell.source = "\n".join(p for p in parts if p)
             pts = _split(ex.points, len(answers))[k]
