@@ -79,6 +79,13 @@ c.ClearSolutions.code_stub = {"python": ""}
 c.ClearSolutions.text_stub = ""     # an open task's answer cell keeps its own prompt
 # Course notebooks render figures: give a cell more than nbgrader's default 30 s.
 c.Execute.timeout = 300
+# Feedback for students (nbgrader generate_feedback) without the hidden tests' source (a
+# failing test's traceback still quotes its line).
+c.GenerateFeedback.preprocessors = [
+    "nbgrader.preprocessors.GetGrades",
+    "nbgrader.preprocessors.ClearHiddenTests",
+    "nbconvert.preprocessors.CSSHTMLHeaderPreprocessor",
+]
 '''
 
 
@@ -149,7 +156,7 @@ def _solution_text(nb, cells, *, code):
     for i in cells:
         cell = nb.cells[i]
         src = cell.source.strip("\n")
-        src = re.sub(r"^% Worked solution( \(continued\))?\n?", "", src)
+        src = re.sub(r"^(%|#) Worked solution( \(continued\))?\n?", "", src)
         if not src.strip():
             continue
         if code and cell.cell_type != "code":
@@ -239,11 +246,11 @@ def nbgrader_notebook(nb, course):
                 model = _solution_text(nb, [j for j in sol_cells if j not in ex.rubric_cells],
                                        code=code)
                 if rubric:
-                    parts.append(_as_comments("Rubric: " + rubric) if code
-                                 else "**Rubric (for the grader):** " + rubric)
+                    parts.append("# Rubric (for the grader):\n" + rubric if code
+                                 else "**Rubric (for the grader):**\n\n" + rubric)
                 if model:
-                    parts.append(_as_comments("Model answer: " + model) if code
-                                 else "**Model answer:** " + model)
+                    parts.append("# Model answer:\n" + model if code
+                                 else "**Model answer:**\n\n" + model)
             parts.append(END_SOLUTION)
             cell.source = "\n".join(p for p in parts if p)
             pts = _split(ex.points, len(answers))[k]
