@@ -1,17 +1,36 @@
-r"""``relcourse assign``: student versions of the course notebooks (solutions removed).
+r"""``relcourse assign``: student versions and the answer key of the course notebooks.
+
+``relcourse assign --out DIR`` writes the student versions; ``--key DIR`` the teachers'
+answer key; both may be given in one run.
 
 Student versions follow the notebooks' exercise format: an ``{exercise}`` directive, then
 an *answer cell* (a code cell tagged ``answer``), then the worked solution between a
 ``{solution-start} LABEL`` and a ``{solution-end}`` directive (sphinx-exercise's gated
 syntax), which may span several cells. See :func:`student_notebook`.
 
-Every notebook is read, checked and transformed before anything is written; the student
-versions are then written to temporary files in the target folder and moved into place
-together, so a malformed notebook, a full disk or a missing permission never leaves
+The answer key (:func:`key_notebook`) is each notebook with its solutions and rubrics,
+unfolded, with a note under every exercise (kind, points, how it is graded), *executed* in
+a fresh kernel so that every worked solution shows its computed result: the tokens in the
+answer cells cannot be decoded (by design), so the solutions' outputs are where a teacher
+reads the expected values. It is written as ``.ipynb`` and as ``.html`` (nbconvert's lab
+template, :func:`key_html`) that loads nothing from the network: MathJax 3 from
+sphinx-mathjax-offline and plotly's own ``plotly.min.js`` are copied once into
+``DIR/_static/`` and referenced relatively (keep the folder together). Plotly figures: the
+key runs with ``RELCOURSE_BOOK=1``, as the book does, so figures carry an HTML output
+without plotly.js and every explorer shows its static view (sliders need a live kernel);
+the page loads ``_static/plotly.min.js`` once, so the figures stay interactive (zoom,
+rotate, hover) and each page stays small.
+
+Every notebook is read and validated with the course model (:mod:`relcourse.cli._course`:
+an unknown or misspelt marker, an unclosed solution, an exercise without a label or an
+answer cell, bad metadata are errors naming the notebook and the cell) before anything is
+written; the key notebooks are executed before anything is written too. The files are
+then written to temporary files in the target folders and moved into place together, so a
+malformed notebook, a failing solution, a full disk or a missing permission never leaves
 half-written output.
 """
 
-__all__ = ["add_parser", "run", "student_notebook"]
+__all__ = ["STATIC", "add_parser", "key_html", "key_notebook", "run", "student_notebook"]
 
 import ast
 import copy
@@ -25,11 +44,13 @@ from ._course import CHECK_KINDS, CourseError, read_notebook
 def add_parser(sub):
     """Register ``relcourse assign`` on the subparsers ``sub``."""
     assign = sub.add_parser(
-        "assign", help="write student versions of the notebooks (solutions removed)",
+        "assign", help="write student versions (solutions removed) and the answer key",
         description="Write a student version of every course notebook to DIR: every solution "
         "removed (from {solution-start} to {solution-end}), answer cells left blank (`name = "
         "...`) except their comments and auto-checks, outputs cleared. The originals are not "
-        "touched; nothing is written unless every notebook could be converted.",
+        "touched; nothing is written unless every notebook could be converted. With --key "
+        "DIR: the answer key (solutions, rubrics, the solutions' results) as .ipynb and "
+        "offline .html.",
     )
     assign.add_argument("--out", metavar="DIR", type=OutputDir(), default=None,
                         help="write the student versions to DIR (created if missing; not an "
@@ -309,6 +330,7 @@ def key_notebook(nb, course):
 def _execute(nb, name, workdir, timeout):
     """Run ``nb`` in a fresh kernel (book mode: static figures) in ``workdir``, in place."""
     import os
+    import subprocess
 
     from nbclient import NotebookClient
     from nbclient.exceptions import CellExecutionError, CellTimeoutError, DeadKernelError
@@ -316,26 +338,27 @@ def _execute(nb, name, workdir, timeout):
     client = NotebookClient(nb, timeout=timeout, kernel_name="python3", allow_errors=False,
                             resources={"metadata": {"path": str(workdir)}})
     env = {**os.environ, "RELCOURSE_BOOK": "1"}
-    idx = None
+    idx, problem = None, None
     try:
-        with client.setup_kernel(env=env):
+        with client.setup_kernel(env=env, stderr=subprocess.DEVNULL):  # ipykernel's noise
             for idx, cell in enumerate(nb.cells):
                 if cell.cell_type == "code":
                     client.execute_cell(cell, idx)
     except CellExecutionError as err:
         ename = getattr(err, "ename", type(err).__name__)
         evalue = " ".join(str(getattr(err, "evalue", "")).split())[:200]
-        raise CLIError(f"--key: {name}, cell {idx}: the teacher's version fails to run "
-                       f"({ename}: {evalue}); nothing was written", code=1) from None
+        problem = f"the teacher's version fails to run ({ename}: {evalue})"
     except CellTimeoutError:
-        raise CLIError(f"--key: {name}, cell {idx}: timed out after {timeout:g} s "
-                       "(--timeout); nothing was written", code=1) from None
+        problem = f"timed out after {timeout:g} s (--timeout)"
     except DeadKernelError:
-        raise CLIError(f"--key: {name}, cell {idx}: the kernel died; nothing was written",
-                       code=1) from None
+        problem = "the kernel died"
     except RuntimeError as err:          # the kernel would not start
         raise CLIError(f"--key: {name}: could not run a python3 kernel ({_first_line(err)})",
                        code=1) from None
+    if problem is not None:
+        # name the cell of the source notebook (the key adds a note under each exercise)
+        idx -= sum("answer-key" in c.metadata.get("tags", []) for c in nb.cells[:idx])
+        raise CLIError(f"--key: {name}, cell {idx}: {problem}; nothing was written", code=1)
     return nb
 
 
@@ -383,6 +406,49 @@ REMOTE = re.compile(r"""(?:\b(?:src|href)\s*=\s*["']?\s*(?:https?:)?//"""
                     re.IGNORECASE)
 
 
+def _plain_markdown(text):
+    """MyST exercise directives and comments as plain markdown (nbconvert knows no MyST)."""
+    lines, out, i = text.split("\n"), [], 0
+    while i < len(lines):
+        m = _FENCE_RX.match(lines[i])
+        if m and m.group("name") in ("exercise", "solution-start", "solution-end", "solution"):
+            fence, name, arg = m.group("fence"), m.group("name"), m.group("arg").strip()
+            end = _directive_end(lines, i, fence)
+            body = lines[i + 1:end - 1] if end <= len(lines) else lines[i + 1:]
+            options = {}
+            while body and re.match(r"^\s*:[\w-]+:", body[0]):
+                key, _, value = body.pop(0).strip()[1:].partition(":")
+                options[key] = value.strip()
+            if name == "exercise":
+                out += [f"### Exercise {options.get('label', '')}: {arg}".rstrip(": "), ""]
+                out += body
+            elif name == "solution-start":
+                out += ["---", "", f"**Worked solution of {arg}**"]
+            elif name == "solution-end":
+                out += ["", "*End of the worked solution.*", "", "---"]
+            else:
+                out += [f"**Solution of {arg}**", "", *body]
+            i = end
+            continue
+        if not lines[i].startswith("%"):             # a MyST comment
+            out.append(lines[i])
+        i += 1
+    return "\n".join(out)
+
+
+def _for_html(nb):
+    import copy as _copy
+
+    out = _copy.deepcopy(nb)
+    for cell in out.cells:
+        if cell.cell_type == "markdown":
+            cell.source = _plain_markdown(cell.source)
+            if "rubric" in cell.metadata.get("tags", []):
+                cell.source = "> **Rubric (for teachers)**\n>\n" + "\n".join(
+                    "> " + ln for ln in cell.source.split("\n"))
+    return out
+
+
 def key_html(nb):
     """The key notebook ``nb`` (executed) as one HTML page that loads nothing remote.
 
@@ -393,6 +459,7 @@ def key_html(nb):
     """
     from nbconvert import HTMLExporter
 
+    nb = _for_html(nb)
     exporter = HTMLExporter(template_name="lab", exclude_anchor_links=True,
                             mathjax_url=STATIC["mathjax"], require_js_url="",
                             jquery_url="", widget_renderer_url="")
