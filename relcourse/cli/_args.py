@@ -317,7 +317,8 @@ class OutputFile:
     def __call__(self, text):
         path = _check_path(text, want_dir=False)
         if path.suffix.lower() not in self.suffixes:
-            allowed = ", ".join(self.suffixes[:-1]) + " or " + self.suffixes[-1]
+            allowed = (", ".join(self.suffixes[:-1]) + " or " if len(self.suffixes) > 1
+                       else "") + self.suffixes[-1]
             raise argparse.ArgumentTypeError(
                 f"the file must end in {allowed}; got {path.name!r}")
         return path
