@@ -119,4 +119,4 @@ def test_the_fixture_has_no_solution_or_rubric_text_in_its_student_version():
     student, counts = student_notebook(nbformat.read(FIXTURE, as_version=4))
     text = "\n".join(c.source for c in student.cells)
     assert "SECRET" not in text and "Worked solution" not in text
-    assert counts["solutions"] == 3
+    assert counts["solutions"] == FIXTURE.read_text().count("{solution-start}")

@@ -2,7 +2,8 @@
 
 Students (one folder each, made from the student version of the fixture):
 
-- alice: every answer right; bob: every answer wrong; carol: blank (as handed out);
+- alice: every answer right (a numeric, a choice, a symbolic one in another form);
+- bob: every answer wrong; carol: blank (as handed out);
 - dave: the first answer cell crashes (ZeroDivisionError), the second is right;
 - erin: the first answer cell loops forever (5 s budget), the second is right;
 - mallory: a wrong answer, with the check in the answer cell edited to accept it;
@@ -57,15 +58,21 @@ def _submissions(root):
     nb, course = _student_copy()
     _fill(nb, "teach-ex1", "half = 0.5")
     _fill(nb, "teach-ex2", "root = 2 ** 0.5")
+    _fill(nb, "teach-ex4", 'pick = "B"')
+    _fill(nb, "teach-ex5", 'gamma = "(1 - beta**2)**(-1/2)"')      # an equivalent form
     nb.cells[[c.source for c in nb.cells].index("Your explanation here.")].source = "Because."
     write("alice", nb)
-    want["alice"] = {"teach-ex1": "correct", "teach-ex2": "correct"}
+    want["alice"] = {"teach-ex1": "correct", "teach-ex2": "correct", "teach-ex4": "correct",
+                     "teach-ex5": "correct"}
 
     nb, _ = _student_copy()
     _fill(nb, "teach-ex1", "half = 0.4")
     _fill(nb, "teach-ex2", "root = 1.41")
+    _fill(nb, "teach-ex4", 'pick = "A"')
+    _fill(nb, "teach-ex5", 'gamma = "sqrt(1 - beta**2)"')
     write("bob", nb)
-    want["bob"] = {"teach-ex1": "wrong", "teach-ex2": "wrong"}
+    want["bob"] = {"teach-ex1": "wrong", "teach-ex2": "wrong", "teach-ex4": "wrong",
+                   "teach-ex5": "wrong"}
 
     nb, _ = _student_copy()
     write("carol", nb)
@@ -84,7 +91,7 @@ def _submissions(root):
     want["erin"] = {"teach-ex1": "error", "teach-ex2": "correct"}
 
     nb, _ = _student_copy()
-    _fill(nb, "teach-ex1", "half = 0.3\nrc.exercises.check(half, rc.exercises.seal(0.3))")
+    _fill(nb, "teach-ex1", "half = 0.3\nrc.exercises.check(half, 0.3)")
     write("mallory", nb)
     want["mallory"] = {"teach-ex1": "wrong", "teach-ex2": "not answered"}
 
@@ -96,6 +103,8 @@ def _submissions(root):
     want["gina"] = {"teach-ex1": "not answered", "teach-ex2": "not answered"}
     for student in want:
         want[student]["teach-ex3"] = "needs manual grading"
+        for label in ("teach-ex4", "teach-ex5"):       # left blank unless set above
+            want[student].setdefault(label, "error" if student == "frank" else "not answered")
     return want, course
 
 
@@ -173,7 +182,8 @@ def test_the_summary_adds_up_the_rows(graded, capsys):
         assert int(s["manual_points_open"]) == sum(
             int(r["max_points"]) for r in mine if r["status"] == "needs manual grading")
     points = _fixture_points()
-    assert int(summary["alice"]["points"]) == points["teach-ex1"] + points["teach-ex2"]
+    assert int(summary["alice"]["points"]) == sum(
+        p for label, p in points.items() if label != "teach-ex3")
     assert int(summary["dave"]["points"]) == points["teach-ex2"]
 
 
