@@ -221,3 +221,47 @@ def test_every_course_notebook_parses(path):
         assert ex.label.startswith(f"nb{path.stem[:2]}-")
         if ex.graded:            # a token string, or a plain expected value (0.0)
             assert ex.checks and all(c.rest for c in ex.checks), ex.label
+
+
+# --- tools/format_notebooks.py validates through the model ----------------------------
+def _format_tool():
+    import importlib.util
+    import sys
+
+    if "format_notebooks" not in sys.modules:
+        spec = importlib.util.spec_from_file_location(
+            "format_notebooks", ROOT / "tools" / "format_notebooks.py")
+        module = importlib.util.module_from_spec(spec)
+        sys.modules["format_notebooks"] = module
+        spec.loader.exec_module(module)
+    return sys.modules["format_notebooks"]
+
+
+@pytest.mark.parametrize("mutate, words", [
+    (_set(3, new_markdown_cell("```{solution-strat} t-ex1\n```")),
+     "cell 3: unknown directive {solution-strat} (did you mean {solution-start}?)"),
+    (_set(7, _ex("t-ex2", meta={"kind": "choice", "points": 0})),
+     "cell 7: metadata.relcourse points must be a positive integer; got 0"),
+    (_set(7, _ex("t-ex2", meta={"kind": "multi"})), "cell 7: unknown exercise kind 'multi' in "
+     "metadata.relcourse (allowed: numeric, choice, symbolic, predict, open)"),
+])
+def test_the_format_tool_rejects_what_the_model_rejects(mutate, words):
+    tool = _format_tool()
+    nb = _good()
+    mutate(nb)
+    with pytest.raises(tool.FormatError) as info:
+        tool.format_notebook(nb, name="07_demo.ipynb")
+    assert str(info.value) == f"07_demo.ipynb, {words}"
+
+
+def test_the_format_tool_strict_runs_the_whole_model(tmp_path, capsys):
+    tool = _format_tool()
+    nb = _good()
+    nb.cells[9] = _start("t-ex7")                    # a solution of no exercise
+    path = tmp_path / "x.ipynb"
+    nbformat.write(nb, path)
+    assert tool.main(["--check", str(path)]) in (0, 1)     # the format alone: no error
+    capsys.readouterr()
+    assert tool.main(["--check", "--strict", str(path)]) == 2
+    assert "x.ipynb, cell 9: the solution of 't-ex7' matches no exercise" in (
+        capsys.readouterr().err)

@@ -36,16 +36,24 @@ What this tool does to a notebook:
   ``nbval-raises-exception``), so students do not read them.
 
 A malformed exercise structure (a solution-start inside a solution, a solution-end
-without a start, an unclosed solution, an unclosed directive fence) is an error naming the
-notebook and the cell; nothing is written then.
+without a start, an unclosed solution, an unclosed directive fence), an unknown or misspelt
+exercise directive (``{solution-strat}``) or bad exercise metadata (``metadata.relcourse``
+of an exercise cell: an unknown key or kind, points that are not a positive integer) is an
+error naming the notebook and the cell; nothing is written then. The directive names and
+the metadata are checked by the course model, ``relcourse/cli/_course.py`` (the module that
+``relcourse assign`` and ``relcourse grade`` use), loaded from this repository by its path.
+``--strict`` also runs the model's full validation on the result (every exercise has a
+label, an answer cell and, unless its kind is ``open``, a check; labels are unique;
+every solution matches an exercise).
 
 Usage::
 
     python tools/format_notebooks.py                      # every notebooks/*.ipynb, in place
     python tools/format_notebooks.py --check              # exit 1 if any would change
+    python tools/format_notebooks.py --check --strict     # and validate the exercises
     python tools/format_notebooks.py notebooks/04_*.ipynb
 
-Only the standard library and nbformat are needed.
+Only the standard library and nbformat are needed (the course model is stdlib + nbformat).
 """
 
 __all__ = [
@@ -60,6 +68,7 @@ __all__ = [
 
 import argparse
 import copy
+import importlib.util
 import re
 import sys
 from pathlib import Path
@@ -88,6 +97,18 @@ _LABEL = re.compile(r"^(#|%) Worked solution( \(continued\))?\s*$")
 
 class FormatError(ValueError):
     """The exercise structure of a notebook is malformed (names the cell)."""
+
+
+def _course_model():
+    """relcourse/cli/_course.py of this repository, loaded by path (no install needed)."""
+    name = "relcourse_course_model"
+    if name not in sys.modules:
+        spec = importlib.util.spec_from_file_location(
+            name, ROOT / "relcourse" / "cli" / "_course.py")
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[name] = module            # dataclasses look their module up here
+        spec.loader.exec_module(module)
+    return sys.modules[name]
 
 
 def solution_label(cell_type, first):
@@ -218,6 +239,26 @@ def _directive(cell):
     return m.group("name") if m and m.group("name") in EXERCISE_DIRECTIVES else None
 
 
+def _check_model(cell, where):
+    """Misspelt directives and exercise metadata, through the course model."""
+    model = _course_model()
+    if cell.cell_type != "markdown":
+        return
+    try:
+        found = model.directives(cell.source)
+    except model.CourseError:
+        return                     # an unclosed fence: split_directives names it
+    for name, _arg, _options, _body in found:
+        problem = model.directive_problem(name)
+        if problem:
+            raise FormatError(f"{where}: {problem}")
+        if name == "exercise":
+            try:
+                model.exercise_metadata(cell, where)
+            except model.CourseError as err:
+                raise FormatError(str(err)) from None
+
+
 def _set_fold(cell, folded):
     meta = cell.metadata
     jup = dict(meta.get("jupyter", {}))
@@ -296,6 +337,8 @@ def format_notebook(nb, name="notebook"):
     >>> nb.cells[4].metadata
     {'tags': ['nbval-check-output'], 'jupyter': {'source_hidden': True, 'outputs_hidden': True}}
     """
+    for idx, cell in enumerate(nb.cells):
+        _check_model(cell, f"{name}, cell {idx}")
     _split_cells(nb, name)
     open_label, open_at, first = None, None, True
     for i, cell in enumerate(nb.cells):
@@ -348,6 +391,9 @@ def main(argv=None):
                         help="notebooks to format (default: notebooks/*.ipynb)")
     parser.add_argument("--check", action="store_true",
                         help="do not write; exit 1 if a notebook is not in the format")
+    parser.add_argument("--strict", action="store_true",
+                        help="also validate every exercise with the course model (label, "
+                        "answer cell, check, unique labels); exit 2 on a problem")
     args = parser.parse_args(argv)
     paths = args.notebooks or _course_notebooks()
     results = []
@@ -356,6 +402,12 @@ def main(argv=None):
         nb = nbformat.reads(before, as_version=4)
         try:
             format_notebook(nb, name=path.name)
+            if args.strict:
+                model = _course_model()
+                try:
+                    model.parse_notebook(nb, path.name)
+                except model.CourseError as err:
+                    raise FormatError(str(err)) from None
         except FormatError as err:
             print(f"format_notebooks: {err}", file=sys.stderr)
             return 2

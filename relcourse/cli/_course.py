@@ -75,7 +75,9 @@ __all__ = [
     "CourseError",
     "CourseNotebook",
     "Exercise",
+    "directive_problem",
     "directives",
+    "exercise_metadata",
     "parse_notebook",
     "read_notebook",
 ]
@@ -193,7 +195,7 @@ def directives(text):
             j += 1
         if m:
             if j == len(lines) and (m.group("name") in DIRECTIVES
-                                    or _check_name(m.group("name"))):
+                                    or directive_problem(m.group("name"))):
                 raise CourseError(f"the {{{m.group('name')}}} directive opened by "
                                   f"{fence!r} is never closed")
             body = lines[i + 1:j]
@@ -207,8 +209,16 @@ def directives(text):
     return found
 
 
-def _check_name(name):
-    """None when ``name`` is one of ours or clearly not an exercise directive."""
+def directive_problem(name):
+    """Why directive ``name`` is wrong (unknown or misspelt), or None if it is fine.
+
+    None for the format's directives and for directives that are clearly something else.
+
+    >>> directive_problem("solution-start") is None, directive_problem("note") is None
+    (True, True)
+    >>> directive_problem("exercize")
+    'unknown directive {exercize} (did you mean {exercise}?)'
+    """
     if name in DIRECTIVES:
         return None
     low = name.lower()
@@ -264,7 +274,21 @@ def _check(source, idx, where):
     return out
 
 
-def _metadata(cell, where):
+def exercise_metadata(cell, where="notebook"):
+    """``(kind or None, points)`` of an exercise directive's cell, validated.
+
+    ``metadata.relcourse`` may hold ``kind`` (one of :data:`KINDS`) and ``points`` (a
+    positive integer, default 1), nothing else; anything wrong is a `CourseError` starting
+    with ``where``.
+
+    >>> exercise_metadata({"metadata": {"relcourse": {"kind": "choice", "points": 2}}})
+    ('choice', 2)
+    >>> try:
+    ...     exercise_metadata({"metadata": {"relcourse": {"points": 0}}}, "a.ipynb, cell 3")
+    ... except CourseError as err:
+    ...     print(err)
+    a.ipynb, cell 3: metadata.relcourse points must be a positive integer; got 0
+    """
     meta = cell.get("metadata", {}).get("relcourse", {})
     if not isinstance(meta, dict):
         raise CourseError(f"{where}: metadata.relcourse must be a mapping; got {meta!r}")
@@ -324,7 +348,7 @@ def parse_notebook(nb, name="notebook"):
         else:
             found = []
         for dname, arg, options, _body in found:
-            problem = _check_name(dname)
+            problem = directive_problem(dname)
             if problem:
                 raise CourseError(f"{where}: {problem}")
             if dname not in DIRECTIVES:
@@ -341,7 +365,7 @@ def parse_notebook(nb, name="notebook"):
                 if label in by_label:
                     raise CourseError(f"{where}: duplicate exercise label {label!r} (first "
                                       f"at cell {by_label[label]['cell']})")
-                kind, points = _metadata(cell, where)
+                kind, points = exercise_metadata(cell, where)
                 current = {"label": label, "title": arg, "kind": kind, "points": points,
                            "cell": idx, "answers": [], "checks": [], "where": where}
                 drafts.append(current)
