@@ -6,7 +6,8 @@ Students (one folder each, made from the student version of the fixture):
 - bob: every answer wrong; carol: blank (as handed out);
 - dave: the first answer cell crashes (ZeroDivisionError), the second is right;
 - erin: the first answer cell loops forever (5 s budget), the second is right;
-- mallory: a wrong answer, with the check in the answer cell edited to accept it;
+- mallory: a wrong answer, with the check in the answer cell edited to accept it, and a
+  right answer in a cell whose ``answer`` tag was deleted;
 - frank: malformed JSON; gina: submitted nothing.
 
 Each costs the student the affected exercises and nothing else.
@@ -92,8 +93,12 @@ def _submissions(root):
 
     nb, _ = _student_copy()
     _fill(nb, "teach-ex1", "half = 0.3\nrc.exercises.check(half, 0.3)")
+    _fill(nb, "teach-ex2", "root = 2 ** 0.5")
+    for cell in nb.cells:                 # the answer tag of teach-ex2 deleted: still found
+        if cell.source.startswith("root = 2 ** 0.5"):
+            cell.metadata["tags"] = []
     write("mallory", nb)
-    want["mallory"] = {"teach-ex1": "wrong", "teach-ex2": "not answered"}
+    want["mallory"] = {"teach-ex1": "wrong", "teach-ex2": "correct"}
 
     (root / "frank").mkdir()
     (root / "frank" / FIXTURE.name).write_text('{"cells": [ {"cell_type": "code",')
@@ -202,6 +207,8 @@ def test_the_loop_costs_only_its_budget(graded):
     (["grade", "{tmp}", "--out", "{tmp}/g.csv", "--source", "{tmp}"], 1,
      r"no student folders"),
     (["grade", "--out", "{tmp}/g.csv"], 2, r"required: SUBMISSIONS_DIR"),
+    (["grade", "{tmp}", "--out", "{tmp}/g.csv", "--kernel", "nosuch"], 2,
+     r"--kernel: no Jupyter kernel 'nosuch' \(installed: .*python3"),
 ])
 def test_bad_arguments_are_one_line(argv, code, pattern, tmp_path, capsys):
     argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]

@@ -130,7 +130,8 @@ del __relcourse_grade'''
 
 
 def _labels(nb):
-    """``{label: (directive cell, answer cells)}`` of a (possibly edited) submission."""
+    """``{label: (last cell of its section, answer cells)}`` of a (possibly edited)
+    submission; a section ends before the next exercise (or at the notebook's end)."""
     found, current = {}, None
     for idx, cell in enumerate(nb.cells):
         if cell.get("cell_type") == "markdown":
@@ -141,9 +142,11 @@ def _labels(nb):
             for name, _arg, options, _body in ds:
                 if name == "exercise" and options.get("label"):
                     current = options["label"].strip()
-                    found.setdefault(current, (idx, []))
-        if current is not None and "answer" in cell.get("metadata", {}).get("tags", []):
-            found[current][1].append(idx)
+                    found.setdefault(current, [idx, []])
+        if current is not None:
+            found[current][0] = idx
+            if "answer" in cell.get("metadata", {}).get("tags", []):
+                found[current][1].append(idx)
     return found
 
 
@@ -194,8 +197,8 @@ def grade_notebook(path, course, *, timeout=300.0, kernel_name="python3"):
             result[ex.label] = {"status": "error",
                                 "detail": "the exercise is missing from the submission"}
             continue
-        at, answers = where[ex.label]
-        after = answers[-1] if answers else at
+        end, answers = where[ex.label]
+        after = answers[-1] if answers else end     # tags removed: at the section's end
         for k, check in enumerate(ex.checks):
             cell = nbformat.v4.new_code_cell(hidden_check(ex.label, check))
             cell.metadata[_META] = {"label": ex.label, "check": k}
@@ -321,6 +324,17 @@ def _students(folder):
     return entries
 
 
+def _check_kernel(name):
+    from jupyter_client.kernelspec import KernelSpecManager, NoSuchKernel
+
+    try:
+        KernelSpecManager().get_kernel_spec(name)
+    except NoSuchKernel:
+        names = sorted(KernelSpecManager().find_kernel_specs())
+        raise CLIError(f"--kernel: no Jupyter kernel {name!r} (installed: "
+                       f"{', '.join(names) or 'none'})", code=2) from None
+
+
 def run(args):
     """Run ``relcourse grade`` (see ``relcourse grade --help``)."""
     import sys
@@ -328,6 +342,7 @@ def run(args):
     folder = Path(args.submissions).expanduser()
     if not folder.is_dir():
         raise CLIError(f"SUBMISSIONS_DIR: folder not found: {folder}", code=2)
+    _check_kernel(args.kernel)
     source = find_dir("notebooks", args.source)
     students = _students(folder)
     if not students:
