@@ -125,7 +125,7 @@ def test_key_refuses_to_overwrite_and_to_share_a_folder(key, tmp_path, capsys):
                  "--notebooks", str(DATA)]) == 2
     assert "different folders" in capsys.readouterr().err
     assert main(["assign", "--notebooks", str(DATA)]) == 2
-    assert "nothing to do" in capsys.readouterr().err
+    assert "required: --out DIR" in capsys.readouterr().err
     assert not (tmp_path / "a").exists()
 
 

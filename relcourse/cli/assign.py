@@ -534,8 +534,9 @@ def run(args):
     import nbformat
 
     if args.out is None and args.key is None:
-        raise CLIError("nothing to do: give --out DIR (student versions) and/or --key DIR "
-                       "(the answer key) (see `relcourse assign --help`)", code=2)
+        raise CLIError("one of the arguments is required: --out DIR (student versions) "
+                       "and/or --key DIR (the answer key) (see `relcourse assign --help`)",
+                       code=2)
     notebooks = find_dir("notebooks", args.notebooks)
     nbs = course_notebooks(notebooks)
     if not nbs:
