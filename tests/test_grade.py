@@ -234,3 +234,13 @@ def test_a_malformed_source_notebook_is_exit_1_naming_the_cell(tmp_path, capsys)
     err = capsys.readouterr().err
     assert err.count("\n") == 1
     assert f"{FIXTURE.name}, cell {start}: unknown directive {{solution-strat}}" in err
+
+
+def test_grade_is_a_command_with_help(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["grade", "--help"])
+    assert exc.value.code == 0
+    out = capsys.readouterr().out
+    assert out.startswith("usage: relcourse grade") and "SUBMISSIONS_DIR" in out
+    for status in ("correct", "wrong", "not answered", "error", "needs manual grading"):
+        assert status in " ".join(out.split())
