@@ -7,6 +7,7 @@ r"""The ``relcourse`` command: run the course, build the book, render figures, h
     relcourse render   SCENE [--t-obs T ...] [--view shape|camera|doppler] --out FILE
     relcourse scenes
     relcourse assign   --out DIR [--notebooks DIR] [--force]
+    relcourse export   NOTEBOOK --to html|pdf [--out FILE] [--execute]
 
 ``relcourse COMMAND --help`` explains each command. Every failure is one line on stderr,
 ``relcourse COMMAND: error: ...``, never a traceback; the exit code is 0 on success, 1 when
@@ -37,12 +38,12 @@ import os
 import sys
 import warnings
 
-from . import assign, book, lab, render, scenes
+from . import assign, book, export, lab, render, scenes
 from ._args import CLIError, Parser
 from ._process import StopRequested
 from .assign import student_notebook
 
-_COMMANDS = (lab, book, render, scenes, assign)
+_COMMANDS = (lab, book, render, scenes, assign, export)
 
 
 def build_parser():
