@@ -6,9 +6,11 @@ r"""Print HTML pages to PDF with headless chromium (playwright), for ``book --pd
   the built book;
 - :func:`print_page` loads one page, blocks every request that would leave the machine,
   waits until MathJax has typeset the maths, turns every plotly figure into a PNG image
-  (``Plotly.toImage`` in the page: 3D scenes print as pictures, and each WebGL context is
-  released before the next figure is drawn, so Chromium's limit of 16 live contexts is never
-  reached), hides the navigation with print CSS and prints the page to PDF (A4);
+  and prints the page to PDF (A4) with the navigation hidden by print CSS. The figures
+  are caught as the page hands them to ``Plotly.newPlot`` (the book's lazy drawer is
+  bypassed) and drawn once each, off-screen, by ``Plotly.toImage``: 3D scenes print as
+  pictures, one WebGL context at a time, so Chromium's limit of 16 is never reached.
+  Figures that are not displayed (inside a folded solution) are not printed;
 - :func:`merge` concatenates the pages' PDFs (pypdf) with one bookmark per page, grouped
   under the book's parts, and stamps page numbers on every page.
 
@@ -16,16 +18,20 @@ Playwright and pypdf come with the ``book`` extra; without them the command stop
 one-line hint (``pip install "relcourse[book]"``).
 """
 
-__all__ = ["CHROMIUM_ARGS", "PRINT_CSS", "chromium", "merge", "print_page", "serve"]
+__all__ = ["CHROMIUM_ARGS", "PRINT_CSS", "book_pages", "chromium", "merge", "print_book",
+           "print_page", "serve"]
 
 import contextlib
 import functools
+import html
+import html.parser
 import http.server
 import os
+import re
 import shutil
 import threading
 from pathlib import Path
-from urllib.parse import urlsplit
+from urllib.parse import urljoin, urlsplit
 
 from ._args import CLIError
 
@@ -46,10 +52,15 @@ PRINT_CSS = """
   .bd-header, .bd-header-announcement, .bd-sidebar-primary, .bd-sidebar-secondary,
   .bd-header-article, .header-article, .prev-next-area, .prev-next-footer, .bd-footer,
   .bd-footer-article, .bd-footer-content, footer, .headerlink, #pst-back-to-top,
-  .search-button, .theme-switch-button, .copybtn, .skip-link, .toggle-hidden,
+  .search-button, .theme-switch-button, .copybtn, .skip-link,
   .sidebar-toggle, .primary-toggle, .secondary-toggle, .article-header-buttons,
   .relcourse-static-note { display: none !important; }
   html, body { background: white !important; }
+  /* Exercise solutions print folded: their title only (sphinx-togglebutton would open
+     them for print). The answer keys for teachers come from `relcourse assign`. */
+  .solution.dropdown > .admonition-title ~ * { display: none !important; }
+  .solution.dropdown { padding-bottom: 0.4em !important; }
+  button.toggle-button { display: none !important; }
   .bd-main, .bd-content, .bd-article-container, .bd-article, .bd-container,
   .bd-container__inner, .bd-page-width {
     max-width: 100% !important; width: 100% !important; padding: 0 !important;
@@ -63,33 +74,66 @@ PRINT_CSS = """
 }
 """
 
-# In the page: wait for MathJax, then replace each plotly figure by a PNG of itself, one
-# at a time, from top to bottom. A figure drawn lazily (the book's drawer draws only near
-# the viewport) is scrolled into view and waited for. The figure's div is then hidden,
-# which makes the book's drawer purge it and release its WebGL contexts.
+# Before any script of the page: catch each figure's ``Plotly.newPlot`` call (also when the
+# book's lazy drawer wraps it) and keep its figure instead of drawing it; the figures are
+# drawn once, as images, by _PREPARE_JS. window.Plotly becomes a proxy of plotly.js whose
+# newPlot records figures of the page and draws anything else.
+_CAPTURE_JS = r"""
+(() => {
+  const figures = new Map();
+  window.__relcoursePrintFigures = figures;
+  let proxy;
+  Object.defineProperty(window, "Plotly", {
+    configurable: true,
+    get: () => proxy,
+    set: (plotly) => {
+      if (!plotly || typeof plotly.newPlot !== "function") { proxy = plotly; return; }
+      const draw = plotly.newPlot;
+      const record = function (gd, data, layout, config) {
+        const div = typeof gd === "string" ? document.getElementById(gd) : gd;
+        if (div && div.classList && div.classList.contains("plotly-graph-div")
+            && data !== undefined) {
+          figures.set(div, {data: data, layout: layout || {}, config: config || {}});
+          return Promise.resolve(div);
+        }
+        return draw.apply(plotly, arguments);
+      };
+      proxy = new Proxy(plotly, {
+        get: (target, key) => (key === "newPlot" ? record : target[key]),
+        set: () => true,  // the lazy drawer's wrapper is not needed for print
+      });
+    },
+  });
+})();
+"""
+
+# In the page: wait for MathJax, then replace each figure that is displayed by a PNG of
+# itself (Plotly.toImage draws it off-screen, one at a time, and releases its WebGL
+# context). Figures that are not displayed (inside a folded solution) are left out.
 _PREPARE_JS = r"""
 async (timeout) => {
-  const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-  const until = async (ok, what) => {
-    const t0 = Date.now();
-    while (!ok()) {
-      if (Date.now() - t0 > timeout) throw new Error(what + " within " + timeout / 1000 + " s");
-      await sleep(50);
-    }
-  };
+  const t0 = Date.now();
+  const left = () => timeout - (Date.now() - t0);
+  const within = (promise, what) => Promise.race([promise, new Promise((_, fail) =>
+      setTimeout(() => fail(new Error(what + " within " + timeout / 1000 + " s")), left()))]);
   if (window.MathJax && MathJax.startup && MathJax.startup.promise) {
-    await MathJax.startup.promise;
-    if (MathJax.typesetPromise) await MathJax.typesetPromise();
+    await within(MathJax.startup.promise, "MathJax did not start");
+    if (MathJax.typesetPromise) await within(MathJax.typesetPromise(), "MathJax did not typeset");
   }
   const divs = Array.from(document.querySelectorAll("div.plotly-graph-div"));
+  const figures = window.__relcoursePrintFigures || new Map();
   if (divs.length && !window.Plotly) throw new Error("the page has figures but no plotly.js");
-  let images = 0;
+  let images = 0, hidden = 0;
   for (const div of divs) {
-    div.scrollIntoView({block: "center"});
-    await until(() => div._fullLayout && div.data && div.querySelector(".main-svg"),
-                "plotly figure " + (div.id || "") + " was not drawn");
-    const w = Math.max(div.offsetWidth, 300), h = Math.max(div.offsetHeight, 200);
-    const url = await Plotly.toImage(div, {format: "png", width: w, height: h, scale: 2});
+    if (!div.getClientRects().length) { hidden++; continue; }  // e.g. in a folded solution
+    const fig = figures.get(div);
+    if (!fig) throw new Error("plotly figure " + (div.id || "") + " was never drawn");
+    const w = Math.max(div.offsetWidth, 300);
+    const h = Math.max((fig.layout && fig.layout.height) || div.offsetHeight, 200);
+    const url = await within(Plotly.toImage(
+        {data: fig.data, layout: fig.layout, config: fig.config},
+        {format: "png", width: w, height: h, scale: 2}),
+      "plotly figure " + (div.id || "") + " was not drawn");
     const img = document.createElement("img");
     img.className = "relcourse-print-figure";
     img.alt = "figure";
@@ -98,20 +142,10 @@ async (timeout) => {
     await img.decode();
     div.parentNode.insertBefore(img, div);
     div.style.display = "none";
-    for (const c of div.querySelectorAll("canvas")) {  // free the WebGL slots now
-      const gl = c.getContext("webgl2") || c.getContext("webgl");
-      const lose = gl && gl.getExtension("WEBGL_lose_context");
-      if (lose) lose.loseContext();
-    }
-    try { Plotly.purge(div); } catch (e) { /* already purged by the book's drawer */ }
     images++;
   }
-  window.scrollTo(0, 0);
-  await sleep(50);
-  const raw = document.body.innerText.match(/\\\(|\\\[|\$\$/g);
-  return {figures: divs.length, images: images,
-          maths: document.querySelectorAll("mjx-container").length,
-          raw: raw ? raw.length : 0};
+  return {figures: divs.length - hidden, hidden: hidden, images: images,
+          maths: document.querySelectorAll("mjx-container").length};
 }
 """
 
@@ -192,11 +226,12 @@ def _is_local(url):
 def print_page(browser, url, pdf_path, *, timeout=120.0, page_numbers=False):
     """Print the page at ``url`` to ``pdf_path``; return what was found on it.
 
-    Returns a dict: ``figures`` (plotly figures), ``images`` (figures printed as PNG),
-    ``maths`` (typeset MathJax elements), ``raw`` (untypeset ``\\(``, ``\\[``, ``$$`` left
-    in the text), ``blocked`` (requests that would have left the machine), ``errors``
-    (page errors and failed local requests). Raises ``RuntimeError`` when the page fails.
-    With ``page_numbers``, chromium prints "page / pages" at the foot of each page.
+    Returns a dict: ``figures`` (plotly figures displayed), ``hidden`` (figures not
+    displayed, e.g. in a folded solution: not printed), ``images`` (figures printed as
+    PNG), ``maths`` (typeset MathJax elements), ``blocked`` (requests that would have left
+    the machine), ``errors`` (page errors and failed local requests). Raises
+    ``RuntimeError`` when the page fails. With ``page_numbers``, chromium prints
+    "page / pages" at the foot of each page.
     """
     context = browser.new_context(viewport=A4, device_scale_factor=1)
     blocked, errors = [], []
@@ -213,6 +248,7 @@ def print_page(browser, url, pdf_path, *, timeout=120.0, page_numbers=False):
         page.on("pageerror", lambda e: errors.append(f"page error: {e}"))
         page.on("requestfailed", lambda r: None if not _is_local(r.url)
                 else errors.append(f"failed request: {r.url}"))
+        page.add_init_script(_CAPTURE_JS)
         page.emulate_media(media="print")
         page.set_default_timeout(timeout * 1000)
         response = page.goto(url, wait_until="load")
@@ -256,16 +292,17 @@ def _number_overlay(browser, count, path):
 def merge(parts, out_path, *, browser=None, numbers=True, tmp=None):
     """Concatenate PDFs into ``out_path`` with bookmarks; return the page count.
 
-    ``parts`` is a list of ``(pdf_path, title, group)``; ``group`` (e.g. the book's part,
-    "The course") becomes a top-level bookmark holding the titles of its pages, ``None``
-    puts the title at the top level. With ``numbers`` (and a ``browser`` to draw them),
+    ``parts`` is a list of ``(pdf_path, title, group, level)``; ``group`` (e.g. the book's
+    part, "The course") becomes a top-level bookmark holding the titles of its pages,
+    ``None`` puts the title at the top level; a page of ``level`` 2 goes under the level-1
+    page before it. With ``numbers`` (and a ``browser`` to draw them),
     every page gets its number at the bottom.
     """
     pypdf = _need("pypdf")
     writer = pypdf.PdfWriter()
     starts = []
-    for path, title, group in parts:
-        starts.append((len(writer.pages), title, group))
+    for path, title, group, level in parts:
+        starts.append((len(writer.pages), title, group, level))
         writer.append(str(path), import_outline=False)
     total = len(writer.pages)
     if numbers and browser is not None and total:
@@ -277,15 +314,161 @@ def merge(parts, out_path, *, browser=None, numbers=True, tmp=None):
         for page, stamp in zip(writer.pages, overlay.pages, strict=True):
             page.merge_page(stamp)
         overlay_path.unlink()
-    groups = {}
-    for start, title, group in starts:
+    groups, chapter = {}, None
+    for start, title, group, level in starts:
         parent = None
         if group:
             if group not in groups:
                 groups[group] = writer.add_outline_item(group, start)
             parent = groups[group]
-        writer.add_outline_item(title, start, parent=parent)
+        if level > 1 and chapter is not None:
+            writer.add_outline_item(title, start, parent=chapter)
+        else:
+            chapter = writer.add_outline_item(title, start, parent=parent)
     writer.page_mode = "/UseOutlines"
     with open(out_path, "wb") as f:
         writer.write(f)
     return total
+
+
+class _NavParser(html.parser.HTMLParser):
+    """Collects the book's table of contents from a page's left sidebar (pydata theme)."""
+
+    def __init__(self):
+        super().__init__(convert_charrefs=True)
+        self.pages = []          # [href, title, part, level]
+        self._part = None
+        self._in_caption = False
+        self._caption = []
+        self._link = None
+        self._level = 0
+        self._nav_depth = 0      # inside <nav class="bd-docs-nav">
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        classes = (a.get("class") or "").split()
+        if tag == "nav" and ("bd-docs-nav" in classes or self._nav_depth):
+            self._nav_depth += 1
+        if not self._nav_depth:
+            return
+        if tag == "p" and "caption" in classes:
+            self._in_caption, self._caption = True, []
+        elif tag == "li":
+            for c in classes:
+                if c.startswith("toctree-l") and c[9:].isdigit():
+                    self._level = int(c[9:])
+        elif tag == "a" and "reference" in classes and "internal" in classes:
+            self._link = [a.get("href", ""), [], self._part, self._level]
+
+    def handle_endtag(self, tag):
+        if not self._nav_depth:
+            return
+        if tag == "nav":
+            self._nav_depth -= 1
+        elif tag == "p" and self._in_caption:
+            self._in_caption = False
+            self._part = " ".join("".join(self._caption).split()) or None
+        elif tag == "a" and self._link is not None:
+            href, words, part, level = self._link
+            self.pages.append([href, " ".join("".join(words).split()), part, level])
+            self._link = None
+
+    def handle_data(self, data):
+        if self._in_caption:
+            self._caption.append(data)
+        elif self._link is not None:
+            self._link[1].append(data)
+
+
+def book_pages(html_dir):
+    """The pages of the built book in table-of-contents order.
+
+    Returns ``[(path, title, part, level)]``: ``path`` relative to ``html_dir``, ``part``
+    the caption of the book's part (``None`` for the root page), ``level`` 1 for a chapter
+    and 2 for a section of it (e.g. an API module page). The root page comes first
+    (``index.html`` is a redirect to it). Read from the root page's navigation sidebar.
+    """
+    html_dir = Path(html_dir)
+    index = html_dir / "index.html"
+    text = index.read_text(encoding="utf-8", errors="replace")
+    root = "index.html"
+    redirect = re.search(r"""http-equiv=["']Refresh["'][^>]*url=([^"'>\s]+)""", text, re.I)
+    if redirect:
+        root = redirect.group(1)
+        text = (html_dir / root).read_text(encoding="utf-8", errors="replace")
+    parser = _NavParser()
+    parser.feed(text)
+    title = re.search(r"<title>(.*?)</title>", text, re.S)
+    root_title = html.unescape(" ".join(title.group(1).split())) if title else root
+    root_title = root_title.split(" — ")[0]
+    seen, pages = {root}, [(root, root_title, None, 1)]
+    base = "http://book/" + root
+    for href, name, part, level in parser.pages:
+        target = urlsplit(urljoin(base, href))
+        if target.netloc != "book" or not target.path.endswith(".html"):
+            continue
+        path = target.path.lstrip("/")
+        if path in seen or not (html_dir / path).is_file():
+            continue
+        seen.add(path)
+        if not name:      # an API page titled by a <code> element only
+            name = Path(path).stem
+        pages.append((path, name, part, max(1, level)))
+    return pages
+
+
+def print_book(html_dir, out_path, *, limit=None, timeout=180.0, log=None):
+    """Print the built book in ``html_dir`` to one PDF ``out_path``; return a summary.
+
+    Every page of the table of contents (the first ``limit`` with ``limit``) is served on
+    127.0.0.1, printed by :func:`print_page` and merged by :func:`merge` (bookmarks per
+    part, chapter and section; page numbers). ``log(line)`` reports each page. Raises
+    :class:`CLIError` (code 1) naming the page that failed.
+    """
+    import tempfile
+    import time
+
+    pages = book_pages(html_dir)
+    if limit is not None:
+        pages = pages[:limit]
+    _need("pypdf")
+    summary = {"html_pages": len(pages), "figures": 0, "hidden": 0, "images": 0, "maths": 0,
+               "per_page": []}
+    start = time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix="relcourse-pdf-") as work, \
+            serve(html_dir) as base, chromium() as browser:
+        parts = []
+        for k, (path, title, part, level) in enumerate(pages):
+            pdf = Path(work) / f"{k:03d}.pdf"
+            t0 = time.perf_counter()
+            try:
+                info = print_page(browser, base + path, pdf, timeout=timeout)
+            except CLIError:
+                raise
+            except Exception as err:
+                msg = str(err).strip().splitlines()[0] if str(err).strip() else ""
+                raise CLIError(f"page {path} failed to print: {type(err).__name__}: "
+                               f"{msg}", code=1) from None
+            problems = [f"blocked {u}" for u in info["blocked"]] + info["errors"]
+            if problems:
+                raise CLIError(f"page {path} failed to print: {'; '.join(problems)[:300]}",
+                               code=1)
+            if info["images"] != info["figures"]:
+                raise CLIError(f"page {path}: {info['figures'] - info['images']} plotly "
+                               "figures were not printed", code=1)
+            summary["figures"] += info["figures"]
+            summary["hidden"] += info["hidden"]
+            summary["images"] += info["images"]
+            summary["maths"] += info["maths"]
+            summary["per_page"].append({"path": path, "title": title,
+                                        "figures": info["figures"],
+                                        "hidden": info["hidden"],
+                                        "seconds": round(time.perf_counter() - t0, 2)})
+            if log:
+                log(f"[{k + 1}/{len(pages)}] {path}: {info['figures']} figures "
+                    f"({info['hidden']} in folded solutions, not printed), "
+                    f"{info['maths']} formulas, {time.perf_counter() - t0:.1f} s")
+            parts.append((pdf, title, part, level))
+        summary["pdf_pages"] = merge(parts, out_path, browser=browser, tmp=work)
+    summary["seconds"] = round(time.perf_counter() - start, 1)
+    return summary

@@ -166,7 +166,10 @@ def mathjax_source():
     """The MathJax 3 ``tex-svg-full.js`` shipped by sphinx-mathjax-offline (book extra)."""
     import importlib.util
 
-    spec = importlib.util.find_spec("sphinx-mathjax-offline")
+    try:
+        spec = importlib.util.find_spec("sphinx-mathjax-offline")
+    except (ImportError, ValueError):
+        spec = None
     roots = list(spec.submodule_search_locations or []) if spec else []
     for root in roots:
         path = Path(root) / "static" / "mathjax" / "tex-svg-full.js"
