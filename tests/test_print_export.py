@@ -98,14 +98,15 @@ def test_html_is_self_contained_in_chromium(exported):
             context.route("**/*", route)
             page = context.new_page()
             page.on("pageerror", lambda e: errors.append(str(e)))
+            page.set_default_timeout(180_000)        # 7 MB of inline scripts on a slow machine
             page.goto(url, wait_until="load")
             page.wait_for_function(
                 "window.MathJax && MathJax.startup && MathJax.startup.promise"
-                " && MathJax.startup.promise.then(() => true)", timeout=60_000)
+                " && MathJax.startup.promise.then(() => true)", timeout=180_000)
             page.evaluate("MathJax.startup.promise")
             page.wait_for_function(
                 f"document.querySelectorAll('.js-plotly-plot .main-svg').length >= {N_PLOTLY}",
-                timeout=60_000)
+                timeout=180_000)
             got = page.evaluate("""() => ({
                 maths: document.querySelectorAll('mjx-container').length,
                 display: document.querySelectorAll('mjx-container[display="true"]').length,

@@ -66,7 +66,8 @@ PRINT_CSS = """
     max-width: 100% !important; width: 100% !important; padding: 0 !important;
     margin: 0 !important;
   }
-  img.relcourse-print-figure { display: block; max-width: 100%; height: auto;
+  img.relcourse-print-figure { display: block; width: auto; height: auto;
+                               max-height: 240mm; object-fit: contain;
                                break-inside: avoid; margin: 0.5em auto; }
   .cell_output img, figure img { max-width: 100% !important; break-inside: avoid; }
   h1, h2, h3, h4 { break-after: avoid; }
@@ -137,11 +138,18 @@ async (timeout) => {
     const img = document.createElement("img");
     img.className = "relcourse-print-figure";
     img.alt = "figure";
-    img.style.width = w + "px";
+    img.style.maxWidth = "min(100%, " + w + "px)";  // never wider than on screen
     img.src = url;
     await img.decode();
     div.parentNode.insertBefore(img, div);
     div.style.display = "none";
+    // plotly's HTML wraps a fixed-size figure in a div of that size: let it shrink to the
+    // image, which fits one page (print CSS).
+    const outer = div.parentNode;
+    if (outer && outer !== document.body && outer.children.length === 2) {
+      outer.style.height = "auto";
+      outer.style.width = "auto";
+    }
     images++;
   }
   return {figures: divs.length - hidden, hidden: hidden, images: images,
@@ -319,12 +327,12 @@ def merge(parts, out_path, *, browser=None, numbers=True, tmp=None):
         parent = None
         if group:
             if group not in groups:
-                groups[group] = writer.add_outline_item(group, start)
+                groups[group] = writer.add_outline_item(title=group, page_number=start)
             parent = groups[group]
         if level > 1 and chapter is not None:
-            writer.add_outline_item(title, start, parent=chapter)
+            writer.add_outline_item(title=title, page_number=start, parent=chapter)
         else:
-            chapter = writer.add_outline_item(title, start, parent=parent)
+            chapter = writer.add_outline_item(title=title, page_number=start, parent=parent)
     writer.page_mode = "/UseOutlines"
     with open(out_path, "wb") as f:
         writer.write(f)
