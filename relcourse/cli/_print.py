@@ -113,10 +113,10 @@ _CAPTURE_JS = r"""
 # context). Figures that are not displayed (inside a folded solution) are left out.
 _PREPARE_JS = r"""
 async (timeout) => {
-  const t0 = Date.now();
-  const left = () => timeout - (Date.now() - t0);
+  // Each step (MathJax, one figure) gets the whole timeout: a page with many 3D figures
+  // on a busy machine takes long in all, but no single step may hang.
   const within = (promise, what) => Promise.race([promise, new Promise((_, fail) =>
-      setTimeout(() => fail(new Error(what + " within " + timeout / 1000 + " s")), left()))]);
+      setTimeout(() => fail(new Error(what + " within " + timeout / 1000 + " s")), timeout))]);
   if (window.MathJax && MathJax.startup && MathJax.startup.promise) {
     await within(MathJax.startup.promise, "MathJax did not start");
     if (MathJax.typesetPromise) await within(MathJax.typesetPromise(), "MathJax did not typeset");

@@ -47,7 +47,8 @@ def add_parser(sub):
                       help="with --pdf: print only the first N pages of the table of "
                       "contents (a quick proof)")
     book.add_argument("--page-timeout", type=Number(1, 3600), default=300.0, metavar="S",
-                      help="with --pdf: seconds allowed per page, 1-3600 (default 300)")
+                      help="with --pdf: seconds allowed per step of a page (MathJax, each "
+                      "figure), 1-3600 (default 300)")
     book.set_defaults(func=run)
     return book
 
