@@ -69,15 +69,26 @@ class _Links(HTMLParser):
         super().__init__()
         self.urls = []
 
-    def handle_starttag(self, tag, attrs):
-        self.urls += [v for k, v in attrs if k in ("src", "href") and v]
+    def handle_starttag(self, tag, attrs):     # what loads: src, and <link href>
+        self.urls += [v for k, v in attrs
+                      if v and (k == "src" or (k == "href" and tag == "link"))]
+
+
+def test_hyperlinks_are_allowed_but_loaded_resources_are_not():
+    from relcourse.cli.assign import REMOTE
+
+    assert not REMOTE.search('<a href="https://trimesh.org">trimesh</a>')
+    for bad in ('<script src="https://cdn.x/a.js">', "<img src='//x/y.png'>",
+                '<link rel="stylesheet" href="https://x/s.css">',
+                "<style>@import 'https://x/s.css';</style>", "url( https://x/f.woff)"):
+        assert REMOTE.search(bad), bad
 
 
 def test_the_key_html_loads_only_local_files(key):
     html = (key / (FIXTURE.stem + ".html")).read_text()
     parser = _Links()
     parser.feed(html)
-    assert parser.urls, "no src/href at all"
+    assert parser.urls, "no src at all"
     for url in parser.urls:
         assert not re.match(r"^(https?:)?//", url), url
         if not url.startswith(("#", "data:")):

@@ -400,8 +400,10 @@ window.MathJax = {
   svg: {fontCache: "global"}
 };
 </script>"""
-#: Loads from the network: an attribute src/href or a CSS url()/@import with http(s).
-REMOTE = re.compile(r"""(?:\b(?:src|href)\s*=\s*["']?\s*(?:https?:)?//"""
+#: Loads from the network: a src attribute, a <link href>, or a CSS url()/@import with an
+#: http(s) or protocol-relative address (hyperlinks, <a href>, load nothing and may stay).
+REMOTE = re.compile(r"""(?:\bsrc\s*=\s*["']?\s*(?:https?:)?//"""
+                    r"""|<link\b[^>]*\bhref\s*=\s*["']?\s*(?:https?:)?//"""
                     r"""|url\(\s*["']?\s*(?:https?:)?//|@import\s+["']?\s*(?:https?:)?//)""",
                     re.IGNORECASE)
 
