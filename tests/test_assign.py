@@ -42,16 +42,16 @@ def _synthetic():
             new_markdown_cell("## Exercises\n\n```{exercise} Half of two\n:label: t-ex1\n"
                               "What is half of two?\n```"),
             _answer("# Replace ... with your number.\nhalf = ...\n"
-                    "rc.exercises.check(half, rc.exercises.seal(1.0), name='half')"),
+                    "rc.exercises.check(half, 1.0, name='half')"),
             new_markdown_cell("Text before the solution stays.\n\n"
                               "```{solution-start} t-ex1\n:class: dropdown\n```"),
             new_markdown_cell("SECRET-PROSE: halve it with a division."),
             new_code_cell("half = 2 / 2  # SECRET-CODE-1\n"
-                          "rc.exercises.check(half, rc.exercises.seal(1.0), name='half')",
+                          "rc.exercises.check(half, 1.0, name='half')",
                           outputs=[nbformat.v4.new_output("stream", text="SECRET-OUTPUT\n")]),
             new_markdown_cell("````{solution-end}\n````\n\n"
                               "```{exercise} Root two\n:label: t-ex2\nWhat is sqrt(2)?\n```"),
-            _answer("root = ...\nrc.exercises.check(root, rc.exercises.seal(math.sqrt(2)),\n"
+            _answer("root = ...\nrc.exercises.check(root, math.sqrt(2),\n"
                     "                   name='root')"),
             new_markdown_cell("```{solution-start} t-ex2\n:class: dropdown\n```\n"
                               "SECRET-PROSE-2 in the start cell."),
@@ -136,7 +136,7 @@ def test_answer_cells_blank_but_keep_instructions_and_checks():
     student, _ = student_notebook(_synthetic())
     answers = [c.source for c in student.cells if "answer" in c.metadata.get("tags", [])]
     assert answers[0] == ("# Replace ... with your number.\nhalf = ...\n"
-                          "rc.exercises.check(half, rc.exercises.seal(1.0), name='half')")
+                          "rc.exercises.check(half, 1.0, name='half')")
     assert answers[1].splitlines()[0] == "# Your answer here (exercise t-ex2)."
     assert "root = ..." in answers[1] and "name='root')" in answers[1]
     # an answer cell filled in by the teacher is blanked too
