@@ -261,7 +261,7 @@ def doppler_factor(motion, xp, t_obs, method="auto"):
     Notes
     -----
     The paper's eqs. (doppler4)-(doppler8), with the emitting point's own clock (errata
-     31-32); eq. (doppler1) on the axis: :math:`D = \sqrt{(1+\beta)/(1-\beta)}`
+    31-32); eq. (doppler1) on the axis: :math:`D = \sqrt{(1+\beta)/(1-\beta)}`
     approaching.
 
     Examples
