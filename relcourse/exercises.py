@@ -73,6 +73,7 @@ __all__ = [
 
 import ast
 import base64
+import functools
 import hashlib
 import hmac
 import math
@@ -82,7 +83,18 @@ import struct
 import zlib
 
 import numpy as np
-import sympy as sp
+
+
+class _Sympy:
+    """sympy, imported on first use (``import relcourse`` stays light)."""
+
+    def __getattr__(self, name):
+        import sympy
+
+        return getattr(sympy, name)
+
+
+sp = _Sympy()
 
 _CLOSE = 1e-2  # "close but not within the tolerance" threshold (relative)
 
@@ -776,20 +788,27 @@ def check_choice(choice, token, *, name="choice", choices=None):
 
 # --- symbolic answers -----------------------------------------------------------------------------
 
-# Functions and constants a typed answer may use (the names sympy prints).
-_FUNCTIONS = {
-    name: getattr(sp, name)
-    for name in ("sqrt", "exp", "log", "sin", "cos", "tan", "asin", "acos", "atan", "atan2",
-                 "sinh", "cosh", "tanh", "asinh", "acosh", "atanh", "Abs", "sign", "Min", "Max",
-                 "cbrt", "Rational", "pi", "E")
-}
-_FUNCTIONS |= {"abs": sp.Abs, "ln": sp.log, "arcsin": sp.asin, "arccos": sp.acos,
-               "arctan": sp.atan, "arctan2": sp.atan2}
-# The sympy classes an srepr of a sealed expression may use (no other names are evaluated).
-_SREPR = {name: getattr(sp, name) for name in (
-    "Add", "Mul", "Pow", "Symbol", "Integer", "Rational", "Float", "exp", "log", "sin", "cos",
-    "tan", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh", "asinh", "acosh", "atanh",
-    "Abs", "sign", "Min", "Max")}
+@functools.cache
+def _functions():
+    """Functions and constants a typed answer may use (the names sympy prints)."""
+    out = {name: getattr(sp, name)
+           for name in ("sqrt", "exp", "log", "sin", "cos", "tan", "asin", "acos", "atan",
+                        "atan2", "sinh", "cosh", "tanh", "asinh", "acosh", "atanh", "Abs",
+                        "sign", "Min", "Max", "cbrt", "Rational", "pi", "E")}
+    out |= {"abs": sp.Abs, "ln": sp.log, "arcsin": sp.asin, "arccos": sp.acos,
+            "arctan": sp.atan, "arctan2": sp.atan2}
+    return out
+
+
+@functools.cache
+def _srepr_names():
+    """The sympy classes an srepr of a sealed expression may use (no other names)."""
+    return {name: getattr(sp, name) for name in (
+        "Add", "Mul", "Pow", "Symbol", "Integer", "Rational", "Float", "exp", "log", "sin",
+        "cos", "tan", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh", "asinh", "acosh",
+        "atanh", "Abs", "sign", "Min", "Max")}
+
+
 _MAX_TEXT = 2000
 
 
@@ -803,7 +822,7 @@ def _check_functions(param, expr, error):
 def _from_srepr(text):
     """Rebuild a sealed expression from its srepr, evaluating no code.
 
-    Only calls of the sympy classes in ``_SREPR`` with literal arguments are accepted;
+    Only calls of the sympy classes in ``_srepr_names()`` with literal arguments are accepted;
     the expression is built by walking the syntax tree (no ``eval``).
     """
     try:
@@ -823,7 +842,7 @@ def _from_srepr(text):
             if isinstance(value, int | float):
                 return -value
         if isinstance(node, ast.Call) and isinstance(node.func, ast.Name):
-            func = _SREPR.get(node.func.id)
+            func = _srepr_names().get(node.func.id)
             if func is None:
                 raise ValueError(f"{node.func.id} is not supported in sealed expressions")
             args = [build(a) for a in node.args]
@@ -875,11 +894,11 @@ def _validate_text(param, text, allowed, error):
                 isinstance(node.value, bool):
             continue
         if isinstance(node, ast.Name):
-            if allowed is not None and node.id not in allowed and node.id not in _FUNCTIONS:
+            if allowed is not None and node.id not in allowed and node.id not in _functions():
                 unknown.add(node.id)
             continue
         if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and \
-                not node.keywords and node.func.id in _FUNCTIONS and \
+                not node.keywords and node.func.id in _functions() and \
                 (allowed is None or node.func.id not in allowed):
             continue
         if isinstance(node, ast.Call):
@@ -900,7 +919,7 @@ def _parse_text(param, text, symbols, error):
     ``symbols`` maps names to the exercise's symbols (None: every free name is a plain
     symbol, for sealing). The syntax tree is validated first, so the text that
     ``parse_expr`` evaluates holds only arithmetic, numbers, these names and calls of
-    ``_FUNCTIONS``, with no builtins in scope.
+    ``_functions()``, with no builtins in scope.
     """
     if len(text) > _MAX_TEXT:
         raise error(f"{param}: the expression is too long (more than {_MAX_TEXT} characters)")
@@ -911,7 +930,7 @@ def _parse_text(param, text, symbols, error):
 
     local = dict(symbols or {})
     glob = {"__builtins__": {}, "Symbol": sp.Symbol, "Integer": sp.Integer,
-            "Float": sp.Float, "Rational": sp.Rational, **_FUNCTIONS}
+            "Float": sp.Float, "Rational": sp.Rational, **_functions()}
     for name in local:
         glob.pop(name, None)        # a symbol named like a function (gamma, E) wins
     try:

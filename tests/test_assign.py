@@ -212,7 +212,10 @@ def test_real_student_versions_have_no_solution_text(tmp_path):
         student = nbformat.read(out / path.name, as_version=4)
         text = _all_text(student)
         assert not SOLUTION_DIRECTIVE.search(text), path.name
-        leaked = sorted(ln for ln in _solution_lines(original) if ln in text)
+        # whole lines: a solution's `beta = 0.8` must not leak, but `beta = 0.85` elsewhere
+        # or the prompt's example `choice = "B"` inside a sentence are not leaks
+        lines = {ln.strip() for ln in text.splitlines()}
+        leaked = sorted(ln for ln in _solution_lines(original) if ln.strip() in lines)
         assert not leaked, f"{path.name}: solution lines survive: {leaked[:3]}"
         n_answers = sum("answer" in c.metadata.get("tags", []) for c in original.cells)
         assert sum("answer" in c.metadata.get("tags", []) for c in student.cells) == n_answers

@@ -68,7 +68,8 @@ GIF = ["--out", "{tmp}/x.gif"]
 # (argv, exit code, a pattern the one stderr line must match)
 CASES = [
     # ------------------------------------------------------------------ no command
-    ([], 2, r"^relcourse: error: a command is required: lab, book, render, scenes or assign"),
+    ([], 2, r"^relcourse: error: a command is required: lab, book, render, scenes, assign, "
+             r"grade or export"),
     (["frobnicate"], 2, r"invalid choice: 'frobnicate'"),
     (["--frobnicate"], 2, r"unrecognized arguments"),
     # ------------------------------------------------------------------ render: the scene

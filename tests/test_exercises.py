@@ -229,8 +229,8 @@ def test_core_layer_imports_only_numpy_and_stdlib():
             top |= {a.name.split(".")[0] for a in node.names}
         elif isinstance(node, ast.ImportFrom) and node.level == 0:
             top.add(node.module.split(".")[0])
-    assert top <= {"ast", "base64", "hashlib", "hmac", "math", "re", "secrets", "struct",
-                   "zlib", "numpy", "sympy"}
+    assert top <= {"ast", "base64", "functools", "hashlib", "hmac", "math", "re", "secrets",
+                   "struct", "zlib", "numpy", "sympy"}
     assert tree.body[1].targets[0].id == "__all__"   # right after the docstring
 
 

@@ -196,8 +196,11 @@ def _exercises(nb):
                 k += 1
             assert k < len(ev), f"{label}: exercise-start without exercise-end"
             k += 1
-        ok = k < len(ev) and ev[k][0] == "code" and "answer" in (ev[k][2] or ())
-        assert ok, f"{label}: the next cell after the exercise must be a code cell tagged 'answer'"
+        # a code cell tagged ``answer``; for an open task (docs/exercises.md) a markdown one
+        open_task = (k < len(ev) and ev[k][0] == "markdown"
+                     and "answer" in nb.cells[ev[k][1]].metadata.get("tags", ()))
+        ok = open_task or (k < len(ev) and ev[k][0] == "code" and "answer" in (ev[k][2] or ()))
+        assert ok, f"{label}: the next cell after the exercise must be a cell tagged 'answer'"
         answer = ev[k][1]
         k += 1
         ok = k < len(ev) and ev[k][0] == "solution-start" and ev[k][2] == label
@@ -210,7 +213,7 @@ def _exercises(nb):
             n_code += ev[k][0] == "code"
             k += 1
         assert k < len(ev), f"{label}: solution-start without solution-end"
-        assert n_code >= 1, f"{label}: no solution code cell"
+        assert n_code >= 1 or open_task, f"{label}: no solution code cell"
         found.append({"label": label, "exercise": i, "answer": answer, "start": start,
                       "end": ev[k][1], "options": options})
         k += 1
@@ -292,7 +295,8 @@ def test_exercises_with_solutions(nb_path):
     for e in ex:
         answer = _src(nb.cells[e["answer"]])
         solution = "\n".join(_src(c) for c in nb.cells[e["start"] + 1 : e["end"]])
-        assert re.search(r"^\s*#", answer, re.M), f"{e['label']}: answer cell needs a comment"
+        if nb.cells[e["answer"]].cell_type == "code":      # (an open task's is markdown)
+            assert re.search(r"^\s*#", answer, re.M), f"{e['label']}: answer cell needs a comment"
         if "exercises.check(" in solution:
             checked += 1
         for token in TOKEN.findall(answer):
@@ -446,7 +450,9 @@ def test_no_function_defined_in_two_notebooks():
             for node in ast.walk(_python(cell)):
                 if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef):
                     where.setdefault(node.name, set()).add(path.name)
-    dup = {k: sorted(v) for k, v in where.items() if len(v) > 1}
+    # ``my_*``: the functions students write themselves (notebook 01 builds the engine and
+    # notebook 02 uses the student's own version again), not library material
+    dup = {k: sorted(v) for k, v in where.items() if len(v) > 1 and not k.startswith("my_")}
     assert not dup, f"defined in more than one notebook (move it to the library): {dup}"
 
 
