@@ -185,6 +185,18 @@ def _follow_half(body, motion, times, measured, method, dims):
     return 0.55 * np.maximum(big, 0.25 * size) + 0.05 * size
 
 
+
+def _film_target(path, fps):
+    """``(path, suffix, fps)`` of a film to write, checked: .gif or .mp4, fps > 0."""
+    path = pathlib.Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in (".gif", ".mp4"):
+        raise ValueError(f"path: must end in .gif or .mp4; got {path.name!r}")
+    fps = float(fps)
+    if not (np.isfinite(fps) and fps > 0):
+        raise ValueError(f"fps: must be > 0; got {fps!r}")
+    return path, suffix, fps
+
 def _coarse(times, at_most=COARSE_FRAMES):
     """At most ``at_most`` indices of ``times``, evenly spread, first and last included."""
     n = len(times)
@@ -478,13 +490,7 @@ def animate(mesh, motion, t_obs, path, *, kind="snapshot", fps=10, plane="xy", m
     >>> p.suffix, p.stat().st_size > 0
     ('.gif', True)
     """
-    path = pathlib.Path(path)
-    suffix = path.suffix.lower()
-    if suffix not in (".gif", ".mp4"):
-        raise ValueError(f"path: must end in .gif or .mp4; got {path.name!r}")
-    fps = float(fps)
-    if not (np.isfinite(fps) and fps > 0):
-        raise ValueError(f"fps: must be > 0; got {fps!r}")
+    path, suffix, fps = _film_target(path, fps)
     if plane not in (*_PLANES, "auto"):
         raise ValueError(f"plane: must be 'xy', 'xz', 'yz' or 'auto'; got {plane!r}")
     if frame not in FRAMES:

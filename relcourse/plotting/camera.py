@@ -1069,17 +1069,10 @@ def write_frames(frames, path, fps=12.0):
     >>> write_frames((np.full((8, 8, 3), k * 80, np.uint8) for k in range(2)), out, fps=5)
     2
     """
-    import pathlib
 
-    from .animation import _gif_delay, _GifStream
+    from .animation import _film_target, _gif_delay, _GifStream
 
-    path = pathlib.Path(path)
-    suffix = path.suffix.lower()
-    if suffix not in (".gif", ".mp4"):
-        raise ValueError(f"path: must end in .gif or .mp4; got {path.name!r}")
-    fps = float(fps)
-    if not (np.isfinite(fps) and fps > 0):
-        raise ValueError(f"fps: must be > 0; got {fps!r}")
+    path, suffix, fps = _film_target(path, fps)
     it = iter(frames)
     n = 0
     if suffix == ".gif":
