@@ -490,3 +490,26 @@ def test_slider_values_put_on_the_step_grid_by_the_browser_recompute_nothing(com
     assert ex.n_updates == 0 and len(comms.of(fw._channel)) == n
     ex.controls["speed"].value = 0.81                      # a real move: recomputed, sent
     assert ex.n_updates == 1 and _py2js(comms.of(fw._channel)[n:])
+
+
+@pytest.mark.parametrize("kind", list(EXPLORER_KINDS))
+def test_explorer_messages_are_json_compliant(kind, comms):
+    """No NaN or inf in any message of an explorer's figure: a surface's ``z`` (a nested
+    list, not a binary buffer) with NaN gaps made the kernel warn "Out of range float values
+    are not JSON compliant" into notebooks 02 and 10 (issue 12, item 5's Run-All test)."""
+    import json
+
+    kwargs = {"lightcone": {"shape": "rod", "speed": 0.7, "t_obs": -3.0}}.get(kind, {})
+    ex = EXPLORER_KINDS[kind](**kwargs)
+    fw = ex.figure
+    # a page listens, then the student moves the time slider: edits and a resync
+    fw._handle_custom_msg({"relcourse": "listening"}, [])
+    t = ex.controls["t_obs"]
+    t.value = t.min + 0.75 * (t.max - t.min)
+    sent = comms.of(fw) + comms.of(fw._channel)
+    assert len(sent) >= 2
+    for _comm, msg_type, data, _buffers in sent:
+        json.dumps(data, allow_nan=False)          # raises ValueError on NaN or inf
+    if kind == "lightcone":                       # the case that warned: a NaN-gapped surface
+        z = sent[0][2]["state"]["_widget_data"][1]["z"]
+        assert isinstance(z, list) and any(v is None for row in z for v in row)

@@ -27,14 +27,21 @@ never hears the sliders again. :func:`explorer_figure` removes each step:
   made before any page listens are not queued; a page that starts listening after the
   figure changed (the first one, or one opened later) gets the whole current figure once.
 
+Every message is also made JSON-compliant: plotly sends nested lists (a surface's ``z``,
+for one) as plain JSON, where a NaN, which plotly.js reads as a gap, is not allowed (the
+kernel then warns "Out of range float values are not JSON compliant" into the notebook).
+:func:`json_finite` sends each non-finite number as ``null``, the gap plotly.js draws for
+NaN too.
+
 With a plotly whose ``FigureWidget`` is not an anywidget (plotly 5), the plain
 ``FigureWidget`` is used.
 """
 
-__all__ = ["FigureChannel", "explorer_figure", "plotly_bundle", "record_messages"]
+__all__ = ["FigureChannel", "explorer_figure", "json_finite", "plotly_bundle", "record_messages"]
 
 import functools
 import hashlib
+import math
 import threading
 from pathlib import Path
 
@@ -53,6 +60,29 @@ class FigureChannel(ipywidgets.Widget):
     >>> FigureChannel()._model_name
     'WidgetModel'
     """
+
+
+def json_finite(obj):
+    """``obj`` with every non-finite float inside its dicts, lists and tuples made None.
+
+    Everything else (buffers, strings, numbers) is returned as it is; containers without a
+    non-finite float are returned unchanged (the same object).
+
+    Examples
+    --------
+    >>> from relcourse.widgets._figure import json_finite
+    >>> json_finite({"z": [[1.0, float("nan")], (float("inf"), 2)], "name": "cone"})
+    {'z': [[1.0, None], [None, 2]], 'name': 'cone'}
+    """
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        new = {k: json_finite(v) for k, v in obj.items()}
+        return obj if all(new[k] is v for k, v in obj.items()) else new
+    if isinstance(obj, (list, tuple)):
+        new = [json_finite(v) for v in obj]
+        return obj if all(a is b for a, b in zip(new, obj, strict=True)) else new
+    return obj
 
 
 @functools.cache
@@ -101,6 +131,10 @@ def _figure_class():
             self._relcourse_complete = True          # ... the figure is complete
             self.open()
             self.on_msg(self._relcourse_on_msg)
+
+        def get_state(self, key=None, drop_defaults=False):
+            # every message (the comm_open state, each edit) passes here: no NaN in JSON
+            return json_finite(super().get_state(key=key, drop_defaults=drop_defaults))
 
         def open(self):
             if self._relcourse_complete:
