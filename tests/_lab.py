@@ -1,9 +1,10 @@
 """Shared helpers of the JupyterLab browser tests: a throwaway JupyterLab, chromium, pages.
 
 - :func:`run_lab` starts one JupyterLab (127.0.0.1, free port, token, ``--allow-root``,
-  throwaway config, data, runtime, settings and workspace directories; notebook windowing
-  off, so that every output renders without scrolling) on a root holding the given files,
-  records its process tree and kills it (process groups, kernels included) at the end.
+  throwaway config, data, runtime, settings and workspace directories; no news;
+  notebook windowing off unless asked for, so that every output renders unscrolled) on
+  a root holding the given files, records its process tree and kills it (process
+  groups, kernels included) at the end.
 - :func:`launch_chromium` starts Debian's headless chromium through playwright (software
   WebGL), and :func:`lab_context` a browser context that reaches only the lab server.
 - :func:`open_and_run` opens a notebook in a new page, clears it and runs all cells.
@@ -143,12 +144,14 @@ LAB_SETTINGS = {
 
 
 @contextlib.contextmanager
-def run_lab(tmp, files=(), dirs=(), settings=None):
+def run_lab(tmp, files=(), dirs=(), settings=None, windowing=False):
     """Context manager: a JupyterLab serving a root under ``tmp`` with copies of ``files``
     (and of the directories ``dirs``, by name); yields a :class:`Lab`.
 
     ``settings`` adds JupyterLab settings ({"@scope ext/plugin" or "ext/plugin": dict})
-    to :data:`LAB_SETTINGS`. At the end the server's process tree is killed, also on failure.
+    to :data:`LAB_SETTINGS`. With ``windowing`` the notebook keeps JupyterLab's default
+    windowing (cells render as they come into view, as a student has it). At the end the
+    server's process tree is killed, also on failure.
     """
     tmp = Path(tmp)
     root = tmp / "root"
@@ -164,7 +167,9 @@ def run_lab(tmp, files=(), dirs=(), settings=None):
                      ("JUPYTERLAB_WORKSPACES_DIR", "workspaces"), ("IPYTHONDIR", "ipython")]:
         (tmp / sub).mkdir()
         env[var] = str(tmp / sub)
-    for name, value in {**LAB_SETTINGS, **(settings or {})}.items():
+    defaults = {k: v for k, v in LAB_SETTINGS.items()
+                if not (windowing and k == "notebook-extension/tracker")}
+    for name, value in {**defaults, **(settings or {})}.items():
         ext, plugin = name.split("/")
         scope = ext.split(" ")[0] if " " in ext else "@jupyterlab"
         ext = ext.split(" ")[-1]

@@ -29,21 +29,13 @@ wait is on a condition, with generous bounds (the test must pass on a busy machi
 Without chromium or playwright the test skips, except under ``CI=true``.
 """
 
-import json
-import os
 import re
-import shutil
-import signal
-import socket
-import subprocess
-import sys
 import time
-import urllib.request
-import uuid
 from pathlib import Path
 
 import nbformat
 import pytest
+from _lab import lab_context, launch_chromium, run_lab
 from conftest import require_chromium
 
 pytestmark = pytest.mark.browser
@@ -52,10 +44,6 @@ ROOT = Path(__file__).resolve().parents[1]
 NB_DIR = ROOT / "notebooks"
 NOTEBOOKS = sorted(NB_DIR.glob("*.ipynb"))
 ARTIFACTS = ROOT / "tests" / "artifacts"
-CHROMIUM_ARGS = [
-    "--no-sandbox", "--enable-unsafe-swiftshader", "--disable-background-networking",
-    "--disable-component-update", "--no-first-run", "--disable-sync",
-]
 SLOW = 180_000           # ms: the first load of JupyterLab on a loaded 2-core machine
 RENDER = 120_000         # ms: a notebook opened, scrolled, a cell unfolded
 STEP = 30_000            # ms: the cells in view rendered by jupyterlab-myst (about 1 s idle)
@@ -63,12 +51,6 @@ RAW = [":label:", "{exercise}", "{exercise-start}", "{solution-start}", "{soluti
        "{solution}", ":class: dropdown", "NBVAL_"]
 DIRECTIVE = re.compile(r"^\s*(`{3,}|:{3,})\{(?P<name>[a-z-]+)\}(?P<arg>.*)$")
 LABEL_LINE = re.compile(r"^(#|%) Worked solution( \(continued\))?$")
-# Lab settings for the test: no news pop-up. Everything else is JupyterLab's default, as
-# a student has it (notably the notebook's windowing: cells render as they come in view).
-SETTINGS = {
-    "@jupyterlab/apputils-extension/notification.jupyterlab-settings": {
-        "fetchNews": "false", "checkForUpdates": False},
-}
 
 
 # ------------------------------------------------------------------ the source side
@@ -144,133 +126,33 @@ def test_math_span_counter():
     assert _math_spans(directive) == 2
 
 
-# ------------------------------------------------------------------ the server
-def _free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def _get(url, timeout=5):
-    with urllib.request.urlopen(url, timeout=timeout) as r:
-        return json.loads(r.read() or b"null")
-
-
-def _wait_http(url, proc, timeout):
-    t_end = time.monotonic() + timeout
-    last = None
-    while time.monotonic() < t_end:
-        if proc.poll() is not None:
-            raise RuntimeError(f"jupyter lab exited with code {proc.returncode}")
-        try:
-            _get(url, timeout=3)
-            return
-        except OSError as exc:
-            last = exc
-        time.sleep(0.3)
-    raise TimeoutError(f"jupyter lab did not answer at {url} within {timeout} s ({last})")
-
-
-def _stop(proc):
-    if proc.poll() is None:
-        try:
-            os.killpg(proc.pid, signal.SIGTERM)
-            proc.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            os.killpg(proc.pid, signal.SIGKILL)
-            proc.wait(timeout=10)
-        except ProcessLookupError:
-            pass
-    try:                # kernels are in the server's process group: none may survive
-        os.killpg(proc.pid, signal.SIGKILL)
-    except (ProcessLookupError, PermissionError):
-        pass
-
-
+# ------------------------------------------------------------------ the server and browser
 @pytest.fixture(scope="module")
 def lab(tmp_path_factory):
-    """A JupyterLab on a copy of notebooks/; yields (base url, token)."""
+    """A JupyterLab on copies of the notebooks, with JupyterLab's default windowing."""
     require_chromium()
-    tmp = tmp_path_factory.mktemp("jlab")
-    root = tmp / "root"
-    root.mkdir()
-    for path in NOTEBOOKS:
-        shutil.copy(path, root / path.name)
-    env = dict(os.environ)
-    env.pop("RELCOURSE_BOOK", None)
-    for var, sub in [("JUPYTER_CONFIG_DIR", "config"), ("JUPYTER_RUNTIME_DIR", "runtime"),
-                     ("JUPYTER_DATA_DIR", "data"), ("JUPYTERLAB_SETTINGS_DIR", "settings"),
-                     ("JUPYTERLAB_WORKSPACES_DIR", "workspaces"), ("IPYTHONDIR", "ipython")]:
-        (tmp / sub).mkdir()
-        env[var] = str(tmp / sub)
-    for name, value in SETTINGS.items():
-        target = tmp / "settings" / name
-        target.parent.mkdir(parents=True, exist_ok=True)
-        target.write_text(json.dumps(value))
-    port, token = _free_port(), uuid.uuid4().hex
-    log_path = tmp / "lab.log"
-    log = open(log_path, "wb")
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "jupyter", "lab", "--no-browser", "--allow-root",
-         "--ServerApp.ip=127.0.0.1", f"--ServerApp.port={port}", "--ServerApp.port_retries=0",
-         f"--IdentityProvider.token={token}", f"--ServerApp.root_dir={root}",
-         "--LabApp.expose_app_in_browser=True", "--LabApp.news_url=",
-         "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate"],
-        env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
-    )
-    base = f"http://127.0.0.1:{port}"
-    try:
-        _wait_http(f"{base}/api/status?token={token}", proc, timeout=120)
-        yield base, token
-    except BaseException:
-        log.flush()
-        print(log_path.read_text(errors="replace")[-4000:])
-        raise
-    finally:
-        _stop(proc)
-        log.close()
+    with run_lab(tmp_path_factory.mktemp("jlab"), files=NOTEBOOKS, windowing=True) as lab:
+        yield lab
 
 
-# ------------------------------------------------------------------ the browser
 @pytest.fixture(scope="module")
 def page(lab):
-    try:
-        from playwright.sync_api import sync_playwright
-    except ImportError:
-        if os.environ.get("CI") == "true":
-            pytest.fail("playwright is required under CI=true (pip install -e '.[test]')")
-        pytest.skip("playwright is not installed (pip install -e '.[test]')")
-    base, token = lab
+    """One page of JupyterLab's file browser; requests leaving the machine are blocked
+    and recorded (``page.relcourse["blocked"]``), page errors too (``["errors"]``)."""
     blocked, errors = [], []
-    pw = sync_playwright().start()
-    browser = None
-    try:
-        browser = pw.chromium.launch(executable_path=require_chromium(), args=CHROMIUM_ARGS,
-                                     headless=True)
-        ctx = browser.new_context(viewport={"width": 1300, "height": 1000})
-
-        def route(r):
-            if r.request.url.startswith((base, "ws://127.0.0.1", "data:", "blob:")):
-                r.continue_()
-            else:
-                blocked.append(r.request.url)
-                r.abort()
-
-        ctx.route("**/*", route)
+    with launch_chromium() as browser:
+        ctx = lab_context(lab, browser, viewport={"width": 1300, "height": 1000},
+                          blocked=blocked)
         pg = ctx.new_page()
         pg.set_default_timeout(RENDER)
         pg.on("pageerror", lambda exc: errors.append(f"{exc} [{getattr(exc, 'stack', '')}"[:600]
                                                       + "]"))
-        pg.goto(f"{base}/lab?reset&token={token}", timeout=SLOW)
+        pg.goto(lab.url("/lab") + "&reset", timeout=SLOW)
         pg.wait_for_function("() => window.jupyterapp && window.jupyterapp.commands"
                              " && document.querySelector('.jp-DirListing-item')",
                              timeout=SLOW)
-        pg.relcourse = {"base": base, "token": token, "blocked": blocked, "errors": errors}
+        pg.relcourse = {"lab": lab, "blocked": blocked, "errors": errors}
         yield pg
-    finally:
-        if browser is not None:
-            browser.close()
-        pw.stop()
 
 
 _OPEN = """async (path) => {
@@ -457,14 +339,7 @@ def test_exercises_render_in_jupyterlab(page, path):
 
 def _shutdown_kernels(info):
     """Shut down every session left (JupyterLab starts a kernel per opened notebook)."""
-    base, token = info["base"], info["token"]
-    for session in _get(f"{base}/api/sessions?token={token}") or []:
-        req = urllib.request.Request(f"{base}/api/sessions/{session['id']}?token={token}",
-                                     method="DELETE")
-        try:
-            urllib.request.urlopen(req, timeout=30).close()
-        except OSError:
-            pass
+    info["lab"].shutdown_kernels()
 
 
 def _norm(text):

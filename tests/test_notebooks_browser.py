@@ -2,7 +2,8 @@
 
 One JupyterLab server for the module, on a copy of ``notebooks/`` (the course notebooks
 are found by the glob ``notebooks/[0-9]*.ipynb``, so renamed or split notebooks are picked
-up); one chromium, at most two notebook pages at a time. Each notebook is opened in a page
+up); one chromium, at most two notebook pages at a time, each in a browser context of its
+own. Each notebook is opened in a page
 of its own (a new kernel, notebook windowing off so that every output renders), its
 outputs cleared, all its cells run; then, once every plotly figure has drawn (or a
 generous bound has passed), the page is checked:
@@ -43,15 +44,14 @@ from _lab import (
 )
 from conftest import require_chromium
 
+RUN_ALL = os.environ.get("CI") == "true" or os.environ.get("RELCOURSE_NOTEBOOK_BROWSER") == "1"
+
 pytestmark = [
     pytest.mark.browser,
-    # Opt-in for now: Run All of the 13 notebooks takes 8-17 minutes on a 2-core machine
-    # (too long for the README's `pytest`), and it still finds a warning to fix (notebooks
-    # 02 and 10 send a NaN in a widget message: "Out of range float values are not JSON
-    # compliant" in an output). Run it with RELCOURSE_NOTEBOOK_BROWSER=1 pytest <this file>.
-    pytest.mark.skipif(os.environ.get("RELCOURSE_NOTEBOOK_BROWSER") != "1",
-                       reason="Run All of every notebook in JupyterLab: opt-in with "
-                              "RELCOURSE_NOTEBOOK_BROWSER=1 (8-17 min)"),
+    # Run All of the 13 notebooks takes 8-10 minutes on a 2-core machine: CI runs it
+    # (CI=true); a local `pytest` skips it unless RELCOURSE_NOTEBOOK_BROWSER=1.
+    pytest.mark.skipif(not RUN_ALL, reason="Run All of every notebook in JupyterLab (8-10 "
+                       "min): runs under CI=true or with RELCOURSE_NOTEBOOK_BROWSER=1"),
 ]
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -142,15 +142,10 @@ def lab(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def context(lab):
-    """One chromium and one browser context (pages reach only the lab server)."""
-    with launch_chromium() as browser:
-        ctx = lab_context(lab, browser, viewport={"width": 1280, "height": 900})
-        ctx.add_init_script(_INIT)
-        try:
-            yield ctx
-        finally:
-            ctx.close()
+def browser(lab):
+    """One chromium for the module (closed, and so killed, at the end)."""
+    with launch_chromium() as b:
+        yield b
 
 
 def _poll(page, js):
@@ -167,11 +162,16 @@ def _poll(page, js):
 class _Run:
     """One notebook in flight: its page, start time, phase and messages."""
 
-    def __init__(self, lab, context, nb):
+    def __init__(self, lab, browser, nb):
         self.nb, self.rel = nb, f"{NB_DIR.name}/{nb.name}"
         self.console = []
         self.t0 = time.monotonic()
-        self.page = open_notebook(lab, context, self.rel, wait=False)
+        # A browser context of its own (its own localStorage): two JupyterLab pages that
+        # start at the same moment in one context race for their window names (JupyterLab's
+        # WindowResolver: 'Window name candidate "null" already exists', a page error).
+        self.context = lab_context(lab, browser, viewport={"width": 1280, "height": 900})
+        self.context.add_init_script(_INIT)
+        self.page = open_notebook(lab, self.context, self.rel, wait=False)
         self.page.on("console", lambda m: self.console.append(m.text))
         self.phase, self.t_phase = "open", self.t0
         self.result = None
@@ -232,19 +232,19 @@ class _Run:
 
     def close(self, lab):
         try:
-            self.page.close()
+            self.context.close()
         finally:
             lab.shutdown_session(self.rel)
 
 
-def test_every_notebook_runs_and_draws_in_jupyterlab(lab, context):
+def test_every_notebook_runs_and_draws_in_jupyterlab(lab, browser):
     assert len(NOTEBOOKS) >= 12, NOTEBOOKS
     t0 = time.monotonic()
     todo, running, results = list(NOTEBOOKS), [], []
     try:
         while todo or running:
             while todo and len(running) < PARALLEL:
-                running.append(_Run(lab, context, todo.pop(0)))
+                running.append(_Run(lab, browser, todo.pop(0)))
             for r in list(running):
                 if r.step(lab):
                     running.remove(r)
