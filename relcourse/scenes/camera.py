@@ -42,6 +42,7 @@ Inertial(beta=[0.9, 0.0, 0.0], a=[2.7, 3.0, 0.0])
 __all__: list[str] = []
 
 from functools import partial
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -128,54 +129,38 @@ def _checker(period, colours, offset=(0.0, 0.0, 0.0)):
 
 _REFLECT = {"kind": "reflectance", "light": _LIGHT, "ambient": 0.45}
 
-# ------------------------------------------------------------------- the Terrell cube
-_BETA, _D_CUBE, _D_GLOBE = 0.9, 3.0, 4.0
-_m_cube = Inertial([_BETA, 0.0, 0.0], a=[_BETA * _D_CUBE, _D_CUBE, 0.0])
-_t_cube = tuple(seen_at(_BETA, _D_CUBE, a) for a in _ANGLES)
-register(Scene(
-    name="terrell_cube",
-    figure="Terrell (1959)",
-    title="A checkered unit cube passing at 0.9c, 3 light-seconds away: it looks rotated",
-    motion=_m_cube,
-    body=partial(_cube, 1.0),
-    t_obs=_t_cube,
-    view="camera",
-    note="Not a figure of the paper: the classic picture. The cube moves along +x on the "
-         "line y = 3 and crosses x = 0 at lab time -3; each t_obs sees its centre at "
-         "viewing_angle_deg from the perpendicular. At 0 deg (t_obs = 0) the face that "
-         "trails it, invisible at rest, is in view and the near face is compressed: the "
-         "image is that of a cube turned by arcsin(0.9) = 64 deg, not of a squashed one.",
-    extra={"camera_direction": _aim(_m_cube, _t_cube), "camera_up": _Z_UP,
-           "fov_deg": 40.0, "projection": "angular",
-           "texture": _checker(0.25, ((0.95, 0.80, 0.30), (0.15, 0.30, 0.75))),
-           "emission": _REFLECT, "effects": "geometry",
-           "viewing_angle_deg": _ANGLES, "distance": _D_CUBE},
-))
+# -------------------------------------------------------------- the table of presets
+# The presets are one table, ``_PRESETS`` (a row per scene), read by one constructor,
+# ``_scene``, as in relcourse.scenes.inertial. What every camera preset shares (the view,
+# the up direction, the angular projection, the "geometry" effects) is said once there.
+class _Preset(NamedTuple):
+    """One row of the table (see :func:`_scene`).
 
-# ------------------------------------------------------------------ the Terrell globe
-_m_globe = Inertial([_BETA, 0.0, 0.0], a=[_BETA * _D_GLOBE, _D_GLOBE, 0.0])
-_t_globe = tuple(seen_at(_BETA, _D_GLOBE, a) for a in _ANGLES)
-register(Scene(
-    name="terrell_globe",
-    figure="Penrose (1959)",
-    title="A globe passing at 0.9c, 4 light-seconds away: round outline, turned grid",
-    motion=_m_globe,
-    body=partial(_globe, 1.0),
-    t_obs=_t_globe,
-    view="camera",
-    note="Not a figure of the paper: the classic picture. A unit globe (pole along z, the "
-         "red prime meridian facing the observer at rest) moves along +x on the line "
-         "y = 4. Its outline on the sky is a circle at every moment (Penrose); the grid "
-         "shows it turned, as the cube of terrell_cube.",
-    extra={"camera_direction": _aim(_m_globe, _t_globe), "camera_up": _Z_UP,
-           "fov_deg": 40.0, "projection": "angular",
-           "texture": {"kind": "latlong", "n_lat": 9, "n_lon": 18,
-                       "colours": ((0.12, 0.35, 0.72), (0.35, 0.62, 0.28)),
-                       "axis": (0.0, 0.0, 1.0), "meridian": (0.0, -1.0, 0.0),
-                       "prime": (0.9, 0.15, 0.1)},
-           "emission": {"kind": "reflectance", "light": _LIGHT, "ambient": 0.5},
-           "effects": "geometry", "viewing_angle_deg": _ANGLES, "distance": _D_GLOBE},
-))
+    A row with ``passing = (beta, distance)`` is a body moving along +x at ``beta`` on
+    the line y = ``distance``, seen at :data:`_ANGLES` (:func:`seen_at`), the camera aimed
+    at its apparent centre at every time; the others give ``motion``, ``t_obs`` and one
+    view ``direction`` for every time.
+    """
+
+    name: str
+    figure: str
+    title: str
+    body: Any                    # a picklable callable: body() -> Mesh
+    note: str
+    fov_deg: float
+    texture: dict
+    emission: dict = _REFLECT
+    passing: tuple | None = None
+    motion: Any = None
+    t_obs: tuple | None = None
+    direction: tuple | None = None
+    camera_velocity: tuple | None = None
+    extra: dict | None = None
+    bodies: tuple = ()
+
+
+# ------------------------------------------- the passing cube and globe (Terrell, Penrose)
+_BETA, _D_CUBE, _D_GLOBE = 0.9, 3.0, 4.0
 
 # ---------------------------------------------------------------------- the street
 _V_CAM = (0.9, 0.0, 0.0)
@@ -203,27 +188,6 @@ def _houses():
 
 _road_x = (-10.0, 45.0)
 _t_street = (-2.0, 10.0, 25.0)
-register(Scene(
-    name="street_flight",
-    figure="flight through a street",
-    title="Flying at 0.9c down a street of resting houses: aberration crowds it ahead",
-    motion=Inertial([0.0, 0.0, 0.0]),
-    body=partial(_floor, _road_x, (-2.4, 2.4), -0.5),
-    t_obs=_t_street,
-    view="camera",
-    note="Not a figure of the paper. The houses (1 x 1 x 1.6, checkered) and the road are "
-         "at rest in the lab; the camera flies along +x at 0.9c, 0.5 above the road, and "
-         "passes x = 0 at t = 0. It looks ahead with a 120 deg angular field: a house "
-         "beside it (90 deg in the lab) appears 25.8 deg from the axis (cos theta' = "
-         "(cos theta + beta)/(1 + beta cos theta)), and houses already passed are still "
-         "in front of it. With effects 'all' the houses ahead are blueshifted out of the "
-         "visible band and go dark; 'geometry' shows the aberration alone.",
-    extra={"camera_direction": ((1.0, 0.0, 0.0),), "camera_up": _Z_UP, "fov_deg": 120.0,
-           "projection": "angular", "camera_velocity": _V_CAM,
-           "texture": _checker(0.8, ((0.32, 0.32, 0.34), (0.46, 0.46, 0.48))),
-           "emission": _REFLECT, "effects": "geometry", "houses_x": _STREET_X},
-    bodies=_houses(),
-))
 
 # ---------------------------------------------------------------------- the rocket
 _ALPHA = 0.5
@@ -238,25 +202,91 @@ def _rocket():
 
 _fv = float(np.min(_m_rocket.first_visible(_rocket().vertices)))
 _t_rocket = (_fv + 0.02, -0.8, -0.5, 0.0, 2.0, 8.0)
-register(Scene(
-    name="rocket_horizon",
-    figure="Born-rigid rocket",
-    title="A Born-rigid rocket accelerating at alpha = 0.5: it comes out of its horizon",
-    motion=_m_rocket,
-    body=_rocket,
-    t_obs=_t_rocket,
-    view="camera",
-    note="Not a figure of the paper. A rocket 4 long (rear at l = -1.2, nose at l = 2.8, "
-         "1 + alpha l >= 0.4 everywhere) at rest at x0 = (1, 2, 0) at lab time 0, its "
-         "reference point accelerating at alpha = 0.5 along +x (the rear harder, "
-         "alpha/(1 + alpha l)). On its hyperbola it came in from x = +infinity at nearly "
-         "c: its light reaches the observer only from t_obs = x0 - 1/alpha = -1 on "
-         "(first_visible), when the rocket appears at infinity straight ahead (+x), "
-         "stretched many times its length; it then seems to rush in, passes beside the "
-         "observer (t_obs = 2) and recedes, looking shorter.",
-    extra={"camera_direction": ((float(np.cos(np.radians(30.0))),
-                                 float(np.sin(np.radians(30.0))), 0.0),),
-           "camera_up": _Z_UP, "fov_deg": 80.0, "projection": "angular",
-           "texture": _checker(0.25, ((0.92, 0.92, 0.90), (0.80, 0.25, 0.15))),
-           "emission": _REFLECT, "effects": "geometry", "first_visible": _fv},
-))
+
+_PRESETS = (
+    # ------------------------------------------------------------- the Terrell cube
+    _Preset(
+        "terrell_cube", "Terrell (1959)",
+        "A checkered unit cube passing at 0.9c, 3 light-seconds away: it looks rotated",
+        body=partial(_cube, 1.0), passing=(_BETA, _D_CUBE),
+        note="Not a figure of the paper: the classic picture. The cube moves along +x on the "
+             "line y = 3 and crosses x = 0 at lab time -3; each t_obs sees its centre at "
+             "viewing_angle_deg from the perpendicular. At 0 deg (t_obs = 0) the face that "
+             "trails it, invisible at rest, is in view and the near face is compressed: the "
+             "image is that of a cube turned by arcsin(0.9) = 64 deg, not of a squashed one.",
+        fov_deg=40.0, texture=_checker(0.25, ((0.95, 0.80, 0.30), (0.15, 0.30, 0.75)))),
+    # ------------------------------------------------------------ the Terrell globe
+    _Preset(
+        "terrell_globe", "Penrose (1959)",
+        "A globe passing at 0.9c, 4 light-seconds away: round outline, turned grid",
+        body=partial(_globe, 1.0), passing=(_BETA, _D_GLOBE),
+        note="Not a figure of the paper: the classic picture. A unit globe (pole along z, the "
+             "red prime meridian facing the observer at rest) moves along +x on the line "
+             "y = 4. Its outline on the sky is a circle at every moment (Penrose); the grid "
+             "shows it turned, as the cube of terrell_cube.",
+        fov_deg=40.0,
+        texture={"kind": "latlong", "n_lat": 9, "n_lon": 18,
+                 "colours": ((0.12, 0.35, 0.72), (0.35, 0.62, 0.28)),
+                 "axis": (0.0, 0.0, 1.0), "meridian": (0.0, -1.0, 0.0),
+                 "prime": (0.9, 0.15, 0.1)},
+        emission={"kind": "reflectance", "light": _LIGHT, "ambient": 0.5}),
+    # -------------------------------------------------------------------- the street
+    _Preset(
+        "street_flight", "flight through a street",
+        "Flying at 0.9c down a street of resting houses: aberration crowds it ahead",
+        body=partial(_floor, _road_x, (-2.4, 2.4), -0.5),
+        motion=Inertial([0.0, 0.0, 0.0]), t_obs=_t_street, direction=(1.0, 0.0, 0.0),
+        note="Not a figure of the paper. The houses (1 x 1 x 1.6, checkered) and the road are "
+             "at rest in the lab; the camera flies along +x at 0.9c, 0.5 above the road, and "
+             "passes x = 0 at t = 0. It looks ahead with a 120 deg angular field: a house "
+             "beside it (90 deg in the lab) appears 25.8 deg from the axis (cos theta' = "
+             "(cos theta + beta)/(1 + beta cos theta)), and houses already passed are still "
+             "in front of it. With effects 'all' the houses ahead are blueshifted out of the "
+             "visible band and go dark; 'geometry' shows the aberration alone.",
+        fov_deg=120.0, camera_velocity=_V_CAM,
+        texture=_checker(0.8, ((0.32, 0.32, 0.34), (0.46, 0.46, 0.48))),
+        extra={"houses_x": _STREET_X}, bodies=_houses()),
+    # -------------------------------------------------------------------- the rocket
+    _Preset(
+        "rocket_horizon", "Born-rigid rocket",
+        "A Born-rigid rocket accelerating at alpha = 0.5: it comes out of its horizon",
+        body=_rocket, motion=_m_rocket, t_obs=_t_rocket,
+        direction=(float(np.cos(np.radians(30.0))), float(np.sin(np.radians(30.0))), 0.0),
+        note="Not a figure of the paper. A rocket 4 long (rear at l = -1.2, nose at l = 2.8, "
+             "1 + alpha l >= 0.4 everywhere) at rest at x0 = (1, 2, 0) at lab time 0, its "
+             "reference point accelerating at alpha = 0.5 along +x (the rear harder, "
+             "alpha/(1 + alpha l)). On its hyperbola it came in from x = +infinity at nearly "
+             "c: its light reaches the observer only from t_obs = x0 - 1/alpha = -1 on "
+             "(first_visible), when the rocket appears at infinity straight ahead (+x), "
+             "stretched many times its length; it then seems to rush in, passes beside the "
+             "observer (t_obs = 2) and recedes, looking shorter.",
+        fov_deg=80.0, texture=_checker(0.25, ((0.92, 0.92, 0.90), (0.80, 0.25, 0.15))),
+        extra={"first_visible": _fv}),
+)
+
+
+def _scene(row):
+    """The :class:`~relcourse.scenes.Scene` of one table row."""
+    motion, t_obs = row.motion, row.t_obs
+    if row.passing is not None:
+        beta, distance = row.passing
+        motion = Inertial([beta, 0.0, 0.0], a=[beta * distance, distance, 0.0])
+        t_obs = tuple(seen_at(beta, distance, a) for a in _ANGLES)
+        direction = _aim(motion, t_obs)
+    else:
+        direction = (row.direction,)
+    extra = {"camera_direction": direction, "camera_up": _Z_UP, "fov_deg": row.fov_deg,
+             "projection": "angular"}
+    if row.camera_velocity is not None:
+        extra["camera_velocity"] = row.camera_velocity
+    extra.update(texture=row.texture, emission=row.emission, effects="geometry")
+    if row.passing is not None:
+        extra.update(viewing_angle_deg=_ANGLES, distance=distance)
+    extra.update(row.extra or {})
+    return Scene(name=row.name, figure=row.figure, title=row.title, motion=motion,
+                 body=row.body, t_obs=t_obs, view="camera", note=row.note, extra=extra,
+                 bodies=row.bodies)
+
+
+for _row in _PRESETS:
+    register(_scene(_row))
