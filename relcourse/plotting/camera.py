@@ -940,6 +940,15 @@ def frame_extent(image):
     return (-half, half, -half * h / w, half * h / w)
 
 
+def _grid(n, columns):
+    """``(cols, rows)`` of a grid of ``n`` images (:func:`camera_figure`,
+    :func:`camera_panels`): ``columns`` a row, or all in one row up to 6, else 4."""
+    if not n:
+        raise ValueError("images: need at least one image")
+    cols = int(columns) if columns else (n if n <= 6 else 4)
+    return cols, -(-n // cols)
+
+
 def camera_figure(images, labels=None, columns=None, panel_inches=3.6, dpi=100):
     """A matplotlib ``Figure`` of camera images (one panel each, axes in degrees).
 
@@ -964,11 +973,8 @@ def camera_figure(images, labels=None, columns=None, panel_inches=3.6, dpi=100):
     from .. import render as rr
 
     images = list(images)
-    if not images:
-        raise ValueError("images: need at least one image")
     n = len(images)
-    cols = int(columns) if columns else (n if n <= 6 else 4)
-    rows = -(-n // cols)
+    cols, rows = _grid(n, columns)
     w, h = images[0].size
     fig = Figure(figsize=(panel_inches * cols, (panel_inches * h / w + 0.6) * rows), dpi=dpi,
                  layout="constrained")
@@ -1010,11 +1016,7 @@ def camera_panels(images, labels=None, columns=None, gap=6):
     from PIL import Image, ImageDraw
 
     tiles = [im if isinstance(im, Image.Image) else im.to_pil() for im in images]
-    if not tiles:
-        raise ValueError("images: need at least one image")
-    n = len(tiles)
-    cols = int(columns) if columns else (n if n <= 6 else 4)
-    rows = -(-n // cols)
+    cols, rows = _grid(len(tiles), columns)
     w, h = tiles[0].size
     pad = 18
     out = Image.new("RGB", (cols * w + (cols - 1) * gap, rows * (h + pad) + (rows - 1) * gap),
