@@ -110,11 +110,14 @@ def _to_axis(camera, projection, directions):
 
     d = np.asarray(directions, dtype=float)
     u, v = image_coordinates(camera, d)
-    if projection == "angular":
-        k = camera.fov_deg / 2
-    else:
-        k = np.degrees(np.tan(np.radians(camera.fov_deg) / 2))
+    k = _half_width(camera.fov_deg, projection == "angular")
     return np.stack([u * k, v * k], axis=-1)
+
+
+def _half_width(fov_deg, angular):
+    """Half the image's width in axis units (degrees): the half field of view of an
+    angular camera; for a pinhole, the image plane's half width tan(fov/2) times 180/pi."""
+    return fov_deg / 2 if angular else float(np.degrees(np.tan(np.radians(fov_deg) / 2)))
 
 
 def _sky_circle(axis, radius, n=181):
@@ -305,10 +308,7 @@ def camera_image(mesh, motion, t_obs, *, projection="angular", direction=None, u
     image = rr.render(rbody, cam, t, size=size, effects=effects, supersample=supersample,
                       exposure=exposure, camera_velocity=camera_velocity,
                       background=tuple(int(_SKY[k:k + 2], 16) / 255 for k in (1, 3, 5)))
-    w, h = image.size
-    half = (cam.fov_deg / 2 if projection == "angular"
-            else float(np.degrees(np.tan(np.radians(cam.fov_deg) / 2))))
-    extent = (-half, half, -half * h / w, half * h / w)       # the view axis at (0, 0)
+    extent = frame_extent(image)                              # the view axis at (0, 0)
     sil_xy = circ_xy = None
     if sil_line is not None:
         sil_xy = np.full((len(sil_line), 2), np.nan)
@@ -935,8 +935,7 @@ def frame_extent(image):
 
     cam = image.camera
     w, h = image.size
-    half = (cam.fov_deg / 2 if isinstance(cam, rr.AngularCamera)
-            else float(np.degrees(np.tan(np.radians(cam.fov_deg) / 2))))
+    half = _half_width(cam.fov_deg, isinstance(cam, rr.AngularCamera))
     return (-half, half, -half * h / w, half * h / w)
 
 
