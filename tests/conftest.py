@@ -30,10 +30,10 @@ def require_chromium():
 # order below only: a wrong or missing value costs time, never a test.
 MEASURED_S = {
     "test_notebooks_browser.py": 540, "test_widget_browser.py": 275,
-    "test_jupyterlab_exercises_browser.py": 240, "test_book_browser.py": 110, "test_print_book.py": 65, "test_nbgrader_roundtrip.py": 45,
-    "test_grade.py": 35, "test_print_export.py": 35, "test_cli_lab.py": 30,
-    "test_assign.py": 30, "test_notebook_figures.py": 30, "test_assign_key.py": 25,
-    "test_cli.py": 30,
+    "test_jupyterlab_exercises_browser.py": 240, "test_book_browser.py": 110,
+    "test_print_book.py": 65, "test_nbgrader_roundtrip.py": 45, "test_grade.py": 35,
+    "test_print_export.py": 35, "test_cli_lab.py": 30, "test_assign.py": 30,
+    "test_notebook_figures.py": 30, "test_cli.py": 30, "test_assign_key.py": 25,
 }
 
 
