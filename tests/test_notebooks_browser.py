@@ -2,8 +2,8 @@
 
 One JupyterLab server for the module, on a copy of ``notebooks/`` (the course notebooks
 are found by the glob ``notebooks/[0-9]*.ipynb``, so renamed or split notebooks are picked
-up); one chromium, at most two notebook pages at a time, each in a browser context of its
-own. Each notebook is opened in a page
+up); one chromium, at most two notebook pages at a time (the second opens once the first
+has started). Each notebook is opened in a page
 of its own (a new kernel, notebook windowing off so that every output renders), its
 outputs cleared, all its cells run; then, once every plotly figure has drawn (or a
 generous bound has passed), the page is checked:
@@ -90,6 +90,14 @@ _RUN_ALL = """() => {
         (err) => { window.__rcRun = {done: true, ok: false, error: String(err)}; });
 }"""
 
+# What the page knows of its notebook's kernel (for a failure message).
+_KERNEL_STATE = """() => { const app = window.jupyterapp; if (!app) return 'no app';
+    const w = app.shell.currentWidget; if (!w) return 'no current widget';
+    const sc = w.sessionContext; if (!sc) return `widget ${w.id} has no session context`;
+    const k = sc.session && sc.session.kernel;
+    if (!k) return `no kernel; display status ${sc.kernelDisplayStatus}`;
+    return `kernel ${k.connectionStatus}, ${k.status}`; }"""
+
 _RUN_DONE = f"""() => !!(window.__rcRun && window.__rcRun.done) && ({KERNEL_IDLE})()"""
 
 # The page's plotly figures and WebGL contexts.
@@ -142,10 +150,15 @@ def lab(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def browser(lab):
-    """One chromium for the module (closed, and so killed, at the end)."""
-    with launch_chromium() as b:
-        yield b
+def context(lab):
+    """One chromium and one browser context (pages reach only the lab server)."""
+    with launch_chromium() as browser:
+        ctx = lab_context(lab, browser, viewport={"width": 1280, "height": 900})
+        ctx.add_init_script(_INIT)
+        try:
+            yield ctx
+        finally:
+            ctx.close()
 
 
 def _poll(page, js):
@@ -162,16 +175,11 @@ def _poll(page, js):
 class _Run:
     """One notebook in flight: its page, start time, phase and messages."""
 
-    def __init__(self, lab, browser, nb):
+    def __init__(self, lab, context, nb):
         self.nb, self.rel = nb, f"{NB_DIR.name}/{nb.name}"
         self.console = []
         self.t0 = time.monotonic()
-        # A browser context of its own (its own localStorage): two JupyterLab pages that
-        # start at the same moment in one context race for their window names (JupyterLab's
-        # WindowResolver: 'Window name candidate "null" already exists', a page error).
-        self.context = lab_context(lab, browser, viewport={"width": 1280, "height": 900})
-        self.context.add_init_script(_INIT)
-        self.page = open_notebook(lab, self.context, self.rel, wait=False)
+        self.page = open_notebook(lab, context, self.rel, wait=False)
         self.page.on("console", lambda m: self.console.append(m.text))
         self.phase, self.t_phase = "open", self.t0
         self.result = None
@@ -185,7 +193,8 @@ class _Run:
                 page.evaluate(_RUN_ALL)
                 self.phase, self.t_phase = "run", now
             elif now - self.t_phase > RUN_S:
-                return self._finish("the notebook's kernel never became idle")
+                return self._finish("the notebook's kernel never became idle: "
+                                    f"{_poll(page, _KERNEL_STATE)}")
         elif self.phase == "run":
             if _poll(page, _RUN_DONE):
                 lab.track()
@@ -232,19 +241,24 @@ class _Run:
 
     def close(self, lab):
         try:
-            self.context.close()
+            self.page.close()
         finally:
             lab.shutdown_session(self.rel)
 
 
-def test_every_notebook_runs_and_draws_in_jupyterlab(lab, browser):
+def test_every_notebook_runs_and_draws_in_jupyterlab(lab, context):
     assert len(NOTEBOOKS) >= 12, NOTEBOOKS
     t0 = time.monotonic()
     todo, running, results = list(NOTEBOOKS), [], []
     try:
         while todo or running:
-            while todo and len(running) < PARALLEL:
-                running.append(_Run(lab, browser, todo.pop(0)))
+            # A page opens once no other page is still starting: two JupyterLab pages that
+            # start at the same moment in one browser context race for their window names
+            # (JupyterLab's WindowResolver, through localStorage: the page error 'Window
+            # name candidate "null" already exists').
+            while (todo and len(running) < PARALLEL
+                   and all(r.phase != "open" for r in running)):
+                running.append(_Run(lab, context, todo.pop(0)))
             for r in list(running):
                 if r.step(lab):
                     running.remove(r)
