@@ -150,7 +150,10 @@ def _face_normals(V, F):
 
 def _csr(rows, cols, n):
     """Sorted unique (rows, cols) pairs as a CSR (indptr (n+1,), indices)."""
-    key = np.unique(rows.astype(np.int64) * n + cols)
+    # sort + adjacent difference, not np.unique: numpy 2.x's hash-based unique of a plain
+    # integer array takes seconds for the ~1e6 keys of a fine mesh (the sort, milliseconds)
+    key = np.sort(rows.astype(np.int64) * n + cols)
+    key = key[np.concatenate([[True], key[1:] != key[:-1]])] if len(key) else key
     r, c = key // n, key % n
     indptr = np.concatenate([[0], np.cumsum(np.bincount(r, minlength=n))])
     return indptr, c.astype(np.intp)
