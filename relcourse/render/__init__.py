@@ -11,7 +11,8 @@ rest-frame spectrum, integrated against the CIE 1931 functions.
 Modules: :mod:`~relcourse.render.camera_rays` (pixel rays, aberration, the boost into a
 rest frame), :mod:`~relcourse.render.intersections` (inertial and Born-rigid hits),
 :mod:`~relcourse.render.spectra` (emission, colour, exposure), :mod:`~relcourse.render.textures`,
-:mod:`~relcourse.render.image` (:func:`render`, the image result, :func:`triptych`).
+:mod:`~relcourse.render.image` (:func:`render`, the image result, :func:`triptych`),
+:mod:`~relcourse.render.terrell` (:func:`terrell_views`: the Terrell rotation's four images).
 
 Layer: render sits above the physics core (which never imports it) and below plotting,
 widgets and the CLI.
@@ -32,6 +33,7 @@ __all__ = [
     "Monochromatic",
     "Reflectance",
     "RenderedImage",
+    "TerrellViews",
     "Triptych",
     "camera_rays",
     "checker",
@@ -43,13 +45,16 @@ __all__ = [
     "render",
     "solid",
     "spectra",
+    "terrell",
+    "terrell_views",
     "textures",
     "triptych",
 ]
 
-from . import camera_rays, image, intersections, spectra, textures
+from . import camera_rays, image, intersections, spectra, terrell, textures
 from .camera_rays import AngularCamera
 from .image import RenderedImage, Triptych, render, triptych
 from .intersections import Body
 from .spectra import Blackbody, Monochromatic, Reflectance
+from .terrell import TerrellViews, terrell_views
 from .textures import checker, face_colours, image_texture, latlong, solid
