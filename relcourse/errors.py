@@ -36,6 +36,7 @@ __all__ = [
     "check_positive",
     "check_size",
     "frozen",
+    "returned_real_array",
 ]
 
 import math
@@ -194,6 +195,53 @@ def as_real_array(name, value, error=ValueError):
         flat = [_element_float(name, el, error) for el in arr.ravel().tolist()]
         return np.array(flat, dtype=np.float64).reshape(arr.shape)
     raise error(f"{name}: must be real numbers; got an array of dtype {arr.dtype}")
+
+
+def returned_real_array(label, value, wanted):
+    """What a user's function returned, as a float64 array; the errors name the function.
+
+    Parameters
+    ----------
+    label : str
+        The function, as the messages name it: a parameter's name (``"f"``: the messages
+        start ``"f: returned"``) or a description (``"Worldline position function"``).
+    value : object
+        What it returned.
+    wanted : str
+        What it must return, for the message about None (e.g. ``"z values"``).
+
+    Returns
+    -------
+    numpy.ndarray of float64
+
+    Raises
+    ------
+    ValueError
+        ``value`` is None (a function that forgot to ``return``) or not real-numeric; an
+        int beyond the float64 range raises :class:`RelativityError`.
+
+    Examples
+    --------
+    >>> from relcourse.errors import returned_real_array
+    >>> returned_real_array("f", [1, 2], "z values")
+    array([1., 2.])
+    >>> for bad in (None, "0.5"):
+    ...     try:
+    ...         returned_real_array("f", bad, "z values")
+    ...     except ValueError as err:
+    ...         print(err)
+    f: returned None; it must return z values (did it forget to `return`?)
+    f: returned an invalid value: must be a real number or an array of them, not text; got '0.5'
+    """
+    who = f"{label}:" if label.isidentifier() else label      # a parameter: "f: returned"
+    if value is None:
+        raise ValueError(f"{who} returned None; it must return {wanted} "
+                         f"(did it forget to `return`?)")
+    try:
+        return as_real_array(label, value)
+    except ValueError as exc:
+        raise type(exc)(f"{who} returned an invalid value: {str(exc).split(': ', 1)[1]}"
+                        ) from None
 
 
 def _range_error(name, arr, limit, error):

@@ -53,6 +53,7 @@ from .errors import (
     as_times,
     as_vector3,
     frozen,
+    returned_real_array,
 )
 from .kinematics import _one_minus_sumsq
 
@@ -195,15 +196,7 @@ def _checked_output(label, out, xp, t, speed=False):
     With ``speed`` the rows are velocities and must have |v| < 1.
     """
     shape = xp.shape
-    if out is None:
-        raise ValueError(
-            f"{label} returned None for xp of shape {xp.shape}; it must return an array "
-            f"of shape {shape} (did it forget to `return`?)"
-        )
-    try:
-        arr = as_real_array(label, out)
-    except ValueError as exc:
-        raise type(exc)(f"{label} returned {str(exc).split(': ', 1)[1]}") from None
+    arr = returned_real_array(label, out, f"an array of shape {shape} for xp of that shape")
     if arr.shape != shape:
         try:
             arr = np.broadcast_to(arr, shape)
@@ -765,13 +758,7 @@ class Worldline(_Immutable, Motion):
             return np.full(xp.shape[:-1], -np.inf)
         out = self._first_visible(np.array(xp))
         label = "Worldline first_visible function"
-        if out is None:
-            raise ValueError(f"{label} returned None; it must return times of shape "
-                             f"{xp.shape[:-1]}")
-        try:
-            arr = as_real_array(label, out)
-        except ValueError as exc:
-            raise type(exc)(f"{label} returned {str(exc).split(': ', 1)[1]}") from None
+        arr = returned_real_array(label, out, f"times of shape {xp.shape[:-1]}")
         try:
             arr = np.broadcast_to(arr, xp.shape[:-1]).copy()
         except ValueError:

@@ -55,6 +55,7 @@ from .errors import (
     check_positive,
     check_size,
     frozen,
+    returned_real_array,
 )
 
 _GOLDEN = (1.0 + np.sqrt(5.0)) / 2.0
@@ -1016,13 +1017,7 @@ def graph_surface(f, x_range=(-1.0, 1.0), y_range=(-1.0, 1.0), nx=41, ny=41):
                        indexing="ij")
     with np.errstate(all="ignore"):
         out = f(x.copy(), y.copy())
-    if out is None:
-        raise ValueError("f: returned None; it must return z values (did it forget to "
-                         "`return`?)")
-    try:
-        zr = as_real_array("f", out)
-    except ValueError as exc:
-        raise ValueError(f"f: returned {str(exc).split(': ', 1)[1]}") from None
+    zr = returned_real_array("f", out, "z values")
     try:
         z = np.broadcast_to(zr, x.shape)
     except ValueError:

@@ -50,6 +50,7 @@ from .errors import (
     check_count,
     check_positive,
     frozen,
+    returned_real_array,
 )
 from .motion import Inertial, Motion
 from .optics import aberrate
@@ -234,13 +235,7 @@ class _ParamChart(_Chart):
     def points(self, base, st):
         uv = base[..., None, :] + st
         raw = self.surface(uv[..., 0].copy(), uv[..., 1].copy())
-        if raw is None:
-            raise ValueError("surface: returned None; it must return proper offsets of shape "
-                             "(..., 3) (did it forget to `return`?)")
-        try:
-            out = as_real_array("surface", raw)
-        except ValueError as exc:
-            raise ValueError(f"surface: returned {str(exc).split(': ', 1)[1]}") from None
+        out = returned_real_array("surface", raw, "proper offsets of shape (..., 3)")
         if out.shape != (*uv.shape[:-1], 3):
             raise ValueError(
                 f"surface: must return proper offsets of shape (..., 3) for u, v of shape "

@@ -84,7 +84,10 @@ def test_apparent_velocity_matches_finite_difference(n, s, a, xp, t_obs):
     if np.linalg.norm(x0) < 1e-3:  # the image passes through the observer: a kink
         return
     v = rc.apparent_velocity(m, xp, t_obs)
-    h = 1e-4 * max(1.0, np.linalg.norm(x0)) * (1 - s)
+    # the image's path bends on the scale of its distance from the observer: a step of
+    # 1e-4 of that distance (not of max(1, distance), whose truncation error was 1e-4
+    # for an image 7e-4 from the observer)
+    h = 1e-4 * np.linalg.norm(x0) * (1 - s)
     fd = (rc.apparent_position(m, xp, t_obs + h) - rc.apparent_position(m, xp, t_obs - h)) / (2 * h)
     np.testing.assert_allclose(v, fd, rtol=1e-5, atol=1e-5 * np.linalg.norm(v) + 1e-9)
 
