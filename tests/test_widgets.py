@@ -508,7 +508,7 @@ def test_explorer_messages_are_json_compliant(kind, comms):
     t.value = t.min + 0.75 * (t.max - t.min)
     sent = comms.of(fw) + comms.of(fw._channel)
     assert len(sent) >= 2
-    for _comm, msg_type, data, _buffers in sent:
+    for _comm, _msg_type, data, _buffers in sent:
         json.dumps(data, allow_nan=False)          # raises ValueError on NaN or inf
     if kind == "lightcone":                       # the case that warned: a NaN-gapped surface
         z = sent[0][2]["state"]["_widget_data"][1]["z"]
