@@ -230,8 +230,7 @@ def line_images(mesh, motion, t_obs, *, direction=None, up=None, fov_deg=None, c
         Full field of view, 0 < fov_deg <= 360 (360: the whole sky); default 2.2 times
         the largest angle of the body from the view axis.
     cols : int, optional
-        Panels per row (at most 2, the course's figure grid
-        :func:`relcourse.plotting.panel_grid`).
+        Panels per row (at most 2, as in :func:`relcourse.plotting.panel_grid`).
     title : str, optional
         Figure title.
     method : {"auto", "exact", "solve"}
@@ -265,9 +264,10 @@ def line_images(mesh, motion, t_obs, *, direction=None, up=None, fov_deg=None, c
     from matplotlib.cm import ScalarMappable
     from matplotlib.collections import LineCollection
     from matplotlib.colors import LogNorm
+    from matplotlib.figure import Figure
 
     from ._colour import doppler_false_rgb, doppler_ticks
-    from ._style import DOPPLER_CMAP, doppler_norm_limits, grid_shape, panel_grid, style_axes
+    from ._style import DOPPLER_CMAP, DPI, PANEL_PX, doppler_norm_limits, grid_shape, style_axes
 
     mesh = _check_mesh(mesh)
     times = _times(t_obs)
@@ -300,10 +300,18 @@ def line_images(mesh, motion, t_obs, *, direction=None, up=None, fov_deg=None, c
     n = len(times)
     if cols is not None and int(cols) < 1:
         raise ValueError(f"cols: must be a positive integer; got {cols!r}")
-    fig, axes = panel_grid(n, cols=cols, right_px=110, title_px=30 if title else 0,
-                           sharex=True, sharey=True)
-    ncols = grid_shape(n, cols)[1]
-    rows = -(-n // ncols)
+    rows, ncols = grid_shape(n, cols)
+    # square panels of the course's book size, packed tightly (titles and axis labels
+    # only), with one colour bar at the right
+    w = 80 + ncols * PANEL_PX["book"] + (ncols - 1) * 14 + 130
+    h = (40 if title else 8) + rows * (PANEL_PX["book"] + 34) + 50
+    fig = Figure(figsize=(w / DPI, h / DPI), dpi=DPI, layout="constrained")
+    grid = fig.subplots(rows, ncols, squeeze=False, sharex=True, sharey=True)
+    for ax in grid.ravel()[n:]:
+        ax.remove()
+    axes = list(grid.ravel()[:n])
+    for k, ax in enumerate(axes):
+        ax.tick_params(labelleft=k % ncols == 0, labelbottom=k + ncols >= n)
     ring = np.linspace(0.0, 2 * np.pi, 361)
     for k, (ax, im) in enumerate(zip(axes, images, strict=True)):
         ax.set_facecolor(_SKY)
@@ -330,6 +338,11 @@ def line_images(mesh, motion, t_obs, *, direction=None, up=None, fov_deg=None, c
         ax.plot([0], [0], "+", color="white", ms=9, zorder=4)        # the view axis
         ax.set_xlim(-half, half)
         ax.set_ylim(-half, half)
+        if half >= 60:                                # angles in steps of 45 deg
+            ticks = np.arange(-180.0, 181.0, 45.0)
+            ticks = ticks[np.abs(ticks) <= half]
+            ax.set_xticks(ticks)
+            ax.set_yticks(ticks)
         ax.set_aspect("equal")
         ax.set_title(fmt_time(im.t_obs), fontsize="medium")
         r, c = divmod(k, ncols)
