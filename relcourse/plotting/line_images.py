@@ -338,7 +338,7 @@ def line_images(mesh, motion, t_obs, *, direction=None, up=None, fov_deg=None, c
         ax.plot([0], [0], "+", color="white", ms=9, zorder=4)        # the view axis
         ax.set_xlim(-half, half)
         ax.set_ylim(-half, half)
-        if half >= 60:                                # angles in steps of 45 deg
+        if half >= 60 and k == 0:          # angles in steps of 45 deg (shared axes)
             ticks = np.arange(-180.0, 181.0, 45.0)
             ticks = ticks[np.abs(ticks) <= half]
             ax.set_xticks(ticks)
