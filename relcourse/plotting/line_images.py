@@ -301,17 +301,20 @@ def line_images(mesh, motion, t_obs, *, direction=None, up=None, fov_deg=None, c
     if cols is not None and int(cols) < 1:
         raise ValueError(f"cols: must be a positive integer; got {cols!r}")
     rows, ncols = grid_shape(n, cols)
-    # square panels of the course's book size, packed tightly (titles and axis labels
-    # only), with one colour bar at the right
-    w = 80 + ncols * PANEL_PX["book"] + (ncols - 1) * 14 + 130
-    h = (40 if title else 8) + rows * (PANEL_PX["book"] + 34) + 50
-    fig = Figure(figsize=(w / DPI, h / DPI), dpi=DPI, layout="constrained")
-    grid = fig.subplots(rows, ncols, squeeze=False, sharex=True, sharey=True)
-    for ax in grid.ravel()[n:]:
-        ax.remove()
-    axes = list(grid.ravel()[:n])
-    for k, ax in enumerate(axes):
-        ax.tick_params(labelleft=k % ncols == 0, labelbottom=k + ncols >= n)
+    # square panels of the course's book size placed by hand (no layout engine: a strip
+    # of six panels draws in a third of the time), one colour bar at the right
+    P, L, G, R, T, HEAD, GAP_Y, B = PANEL_PX["book"], 72, 14, 150, 40 if title else 8, 26, 8, 52
+    W = L + ncols * P + (ncols - 1) * G + R
+    H = T + rows * (HEAD + P) + (rows - 1) * GAP_Y + B
+    fig = Figure(figsize=(W / DPI, H / DPI), dpi=DPI)
+    axes = []
+    for k in range(n):
+        r, c = divmod(k, ncols)
+        top = T + r * (HEAD + P + GAP_Y) + HEAD
+        share = {"sharex": axes[0], "sharey": axes[0]} if axes else {}
+        ax = fig.add_axes(((L + c * (P + G)) / W, 1 - (top + P) / H, P / W, P / H), **share)
+        ax.tick_params(labelleft=c == 0, labelbottom=k + ncols >= n)
+        axes.append(ax)
     ring = np.linspace(0.0, 2 * np.pi, 361)
     for k, (ax, im) in enumerate(zip(axes, images, strict=True)):
         ax.set_facecolor(_SKY)
@@ -343,7 +346,6 @@ def line_images(mesh, motion, t_obs, *, direction=None, up=None, fov_deg=None, c
             ticks = ticks[np.abs(ticks) <= half]
             ax.set_xticks(ticks)
             ax.set_yticks(ticks)
-        ax.set_aspect("equal")
         ax.set_title(fmt_time(im.t_obs), fontsize="medium")
         r, c = divmod(k, ncols)
         if r == rows - 1 or k + ncols >= n:
@@ -352,7 +354,10 @@ def line_images(mesh, motion, t_obs, *, direction=None, up=None, fov_deg=None, c
             ax.set_ylabel("angle up (deg)")
         style_axes(ax)
     sm = ScalarMappable(norm=LogNorm(vmin=lo, vmax=hi), cmap=DOPPLER_CMAP)
-    cb = fig.colorbar(sm, ax=axes, shrink=0.85, aspect=25)
+    span = rows * (HEAD + P) + (rows - 1) * GAP_Y - HEAD
+    cax = fig.add_axes(((W - R + 24) / W, 1 - (T + HEAD + 0.925 * span) / H, 18 / W,
+                        0.85 * span / H))
+    cb = fig.colorbar(sm, cax=cax)
     ticks = doppler_ticks(lo, hi)
     cb.set_ticks(ticks, labels=[f"{t:g}" for t in ticks])
     cb.minorticks_off()
@@ -360,7 +365,7 @@ def line_images(mesh, motion, t_obs, *, direction=None, up=None, fov_deg=None, c
                  "blue: D > 1 (blue-shifted), red: D < 1 (red-shifted)",
                  fontsize="small")
     if title:
-        fig.suptitle(title)
+        fig.suptitle(title, y=1 - 10 / H, va="top")
     fig.relcourse_images = images
     fig.relcourse_camera = {"direction": direction / np.linalg.norm(direction), "up": up,
                             "fov_deg": float(fov_deg)}
