@@ -40,3 +40,18 @@ def test_the_duplicate_check_catches_a_pyplot_figure_shown_twice(tmp_path, monke
     dups = _nbexec.duplicate_images(nb)
     assert [(a[0], b[0]) for a, b in dups] == [(0, 0)]      # cell 0 twice, cell 1 once
     assert sum(1 for i, *_ in _nbexec.image_outputs(nb) if i == 1) == 1
+
+
+@pytest.mark.slow
+def test_notebook_02_pairs_every_snapshot_with_a_camera_image():
+    """Issue 13: every apparent-shape snapshot of 02 is followed by the camera image from
+    the origin (a matplotlib PNG from rcp.line_images), and no image is shown twice."""
+    nb = executed("02_lines_on_the_light_cone.ipynb")
+    shown = {i for i, *_ in image_outputs(nb)}
+    code = [(i, c.source) for i, c in enumerate(nb.cells) if c.cell_type == "code"]
+    snaps = [i for i, s in code if "rcp.snapshots(" in s]
+    images = [i for i, s in code if "rcp.line_images(" in s]
+    assert len(snaps) >= 3 and set(images) <= shown
+    unpaired = [i for i in snaps if not any(0 < k - i <= 3 for k in images)]
+    assert unpaired == [], f"snapshot cells without a camera image after them: {unpaired}"
+    assert duplicate_images(nb) == []
