@@ -37,6 +37,16 @@ MEASURED_S = {
 }
 
 
+def pytest_xdist_auto_num_workers(config):
+    """``-n auto``: one worker per core, plus one.
+
+    About half of the suite's time is spent waiting (for chromium to draw, a kernel to
+    start, JupyterLab to answer): with one worker per core the 2-core machine was busy on
+    average only about one core's worth (CPU time / wall time = 1.0 in CI).
+    """
+    return (os.cpu_count() or 1) + 1
+
+
 def _cost(item):
     """A test's cost class: its file's measured seconds; else 20 for a browser test, a
     slow one or a notebook (nbval), 0 for the rest."""

@@ -36,7 +36,6 @@ from _lab import (
     ARTIFACTS,
     ERRORS,
     KERNEL_IDLE,
-    WAIT_MS,
     lab_context,
     launch_chromium,
     open_notebook,
@@ -59,8 +58,9 @@ NB_DIR = ROOT / "notebooks"
 NOTEBOOKS = sorted(NB_DIR.glob("[0-9]*.ipynb"))
 MAX_WEBGL = 8                 # live WebGL contexts per notebook page (issue 12, item 5)
 PARALLEL = 2                  # notebook pages at a time (2-core machine)
-RUN_S = WAIT_MS / 1000        # bound for one notebook's Run All
-DRAW_S = 120                  # bound for its figures to draw once the cells have run
+RUN_S = 600                   # bound for one notebook's Run All (a hang guard: 275 s seen
+                              # for notebook 08 in CI, with every other test running)
+DRAW_S = 300                  # bound for its figures to draw once the cells have run
 WEBGL_WARNINGS = ("Too many active WebGL contexts", "WebGL context lost",
                   "CONTEXT_LOST_WEBGL")
 
