@@ -139,6 +139,12 @@ def mpl_camera_strip():
     return fig
 
 
+def mpl_line_images():
+    s = _scene("fig12_vertical_line")
+    return rcp.line_images(s.mesh(), s.motion, s.t_obs, direction=[0, 1, 0],
+                           title="fig. 12 line: camera images")
+
+
 def plotly_lightcone_fig02():
     s = _scene("fig02_point")
     return rcp.lightcone_diagram(s.motion, s.mesh(), s.t_obs[0], title="fig. 2: t_obs = 1 s")
@@ -190,14 +196,14 @@ def plotly_doppler_map_false():
 MPL = [mpl_minkowski_point, mpl_minkowski_fig24, mpl_minkowski_fig25, mpl_minkowski_bell,
        mpl_minkowski_born_rigid, mpl_length_fig11, mpl_speed_fig20, mpl_speed_fig24,
        mpl_wavelength, mpl_camera_silhouette, mpl_camera_doppler_physical,
-       mpl_camera_doppler_false, mpl_camera_strip]
+       mpl_camera_doppler_false, mpl_camera_strip, mpl_line_images]
 PLOTLY = [plotly_lightcone_fig02, plotly_lightcone_fig27, plotly_snapshots_sphere,
           plotly_snapshots_rod, plotly_snapshots_born_rigid_line, plotly_snapshots_cow,
           plotly_snapshots_3d_overlay, plotly_doppler_map_physical, plotly_doppler_map_false]
 SPACETIME = {mpl_minkowski_point, mpl_minkowski_fig24, mpl_minkowski_fig25,
              mpl_minkowski_bell, mpl_minkowski_born_rigid}
-DOPPLER = {mpl_camera_doppler_physical, mpl_camera_doppler_false, plotly_doppler_map_physical,
-           plotly_doppler_map_false}
+DOPPLER = {mpl_camera_doppler_physical, mpl_camera_doppler_false, mpl_line_images,
+           plotly_doppler_map_physical, plotly_doppler_map_false}
 
 
 # --------------------------------------------------------------------------- helpers
@@ -233,7 +239,9 @@ def test_matplotlib_gallery_figure(make):
     w, h = _png_size(path)
     assert (w, h) == tuple(round(v) for v in fig.get_size_inches() * fig.dpi)
     assert w <= 900                                    # fits the book (scaled at most ~15%)
-    data_axes = [ax for ax in fig.axes if ax.get_visible() and ax.has_data()]
+    bars = [ax for ax in fig.axes if getattr(ax, "_colorbar", None) is not None]
+    data_axes = [ax for ax in fig.axes
+                 if ax.get_visible() and ax.has_data() and ax not in bars]
     assert data_axes
     for ax in data_axes:
         bb = ax.get_window_extent()
@@ -256,7 +264,7 @@ def test_matplotlib_gallery_figure(make):
         assert ux == pytest.approx(ut, rel=0.01), "light lines are not at 45 degrees"
         assert 0.4 <= bb.height / bb.width <= 1.6     # no sliver
     if make in DOPPLER:
-        bars = [c for ax in data_axes for c in ax.child_axes
+        bars = [c for c in [*bars, *(c for ax in data_axes for c in ax.child_axes)]
                 if "nm" in c.get_ylabel() or "Doppler factor D" in c.get_ylabel()]
         assert bars, "a Doppler view without its colour bar"
 

@@ -302,8 +302,9 @@ def line_images(mesh, motion, t_obs, *, direction=None, up=None, fov_deg=None, c
         raise ValueError(f"cols: must be a positive integer; got {cols!r}")
     rows, ncols = grid_shape(n, cols)
     # square panels of the course's book size placed by hand (no layout engine: a strip
-    # of six panels draws in a third of the time), one colour bar at the right
-    P, L, G, R, T, HEAD, GAP_Y, B = PANEL_PX["book"], 72, 14, 150, 40 if title else 8, 26, 8, 52
+    # of six panels draws in a third of the time), one colour bar at the right; two
+    # columns fit the book's 900 px
+    P, L, G, R, T, HEAD, GAP_Y, B = PANEL_PX["book"], 60, 10, 116, 40 if title else 8, 26, 8, 52
     W = L + ncols * P + (ncols - 1) * G + R
     H = T + rows * (HEAD + P) + (rows - 1) * GAP_Y + B
     fig = Figure(figsize=(W / DPI, H / DPI), dpi=DPI)
@@ -355,7 +356,7 @@ def line_images(mesh, motion, t_obs, *, direction=None, up=None, fov_deg=None, c
         style_axes(ax)
     sm = ScalarMappable(norm=LogNorm(vmin=lo, vmax=hi), cmap=DOPPLER_CMAP)
     span = rows * (HEAD + P) + (rows - 1) * GAP_Y - HEAD
-    cax = fig.add_axes(((W - R + 24) / W, 1 - (T + HEAD + 0.925 * span) / H, 18 / W,
+    cax = fig.add_axes(((W - R + 14) / W, 1 - (T + HEAD + 0.925 * span) / H, 18 / W,
                         0.85 * span / H))
     cb = fig.colorbar(sm, cax=cax)
     ticks = doppler_ticks(lo, hi)
