@@ -185,6 +185,9 @@ def run_lab(tmp, files=(), dirs=(), settings=None, windowing=False):
          "--ServerApp.ip=127.0.0.1", f"--ServerApp.port={port}", "--ServerApp.port_retries=0",
          f"--IdentityProvider.token={token}", f"--ServerApp.root_dir={root}",
          "--LabApp.news_url=", "--LabApp.expose_app_in_browser=True",
+         # as `relcourse lab`: a browser too busy to answer pings keeps its kernel
+         # connection (CI: a 90 s ping timeout lost a cell of a Run All, stuck at [*])
+         "--ServerApp.websocket_ping_timeout=0",
          "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate"],
         env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
     )

@@ -77,6 +77,8 @@ def lab_command(notebooks, first, port, ip, open_browser, token):
     >>> cmd = lab_command("/x/notebooks", "00_a.ipynb", 8899, "127.0.0.1", False, "t")
     >>> cmd[1:3], "--ServerApp.answer_yes=True" in cmd, "--no-browser" in cmd
     (['-m', 'jupyterlab'], True, True)
+    >>> "--ServerApp.websocket_ping_timeout=0" in cmd
+    True
     """
     cmd = [
         sys.executable, "-m", "jupyterlab",
@@ -91,6 +93,10 @@ def lab_command(notebooks, first, port, ip, open_browser, token):
         # offline: no news feed, no update check (the notification setting is in LAB_DEFAULTS)
         "--LabApp.news_url=None",
         "--LabApp.check_for_updates_class=jupyterlab.NeverCheckForUpdate",
+        # keep a kernel's connection open while a busy browser (a loaded laptop, Binder)
+        # does not answer the server's pings: after the default 90 s the server drops it,
+        # and a cell sent meanwhile is lost (Run All stuck at [*] with the kernel idle)
+        "--ServerApp.websocket_ping_timeout=0",
     ]
     if not open_browser:
         cmd.append("--no-browser")
