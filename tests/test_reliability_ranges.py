@@ -153,8 +153,9 @@ def test_inertial_against_80_digits_across_the_range(n, s, a, xp, t):
     # is a few eps of the scale times the condition number 1/(1 - n.v)
     S = _scale(a, xp, t, t_ref, x_ref)
     cond = 1.0 / float(ev.one_minus_nv)
-    assert abs(float(ev.t_em) - t_ref) <= 8 * EPS * S * cond
-    assert np.max(np.abs(ev.x_em - x_ref)) <= 8 * EPS * S * cond
+    # relative to the scale: the bound 8 eps S cond itself overflows for S ~ 1e300 near c
+    assert abs(float(ev.t_em) - t_ref) / S <= 8 * EPS * cond
+    assert np.max(np.abs(ev.x_em - x_ref)) / S <= 8 * EPS * cond
 
 
 @settings(max_examples=60, deadline=None)
