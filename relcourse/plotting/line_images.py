@@ -32,6 +32,7 @@ import numpy as np
 
 from ..errors import as_vector3, check_finite
 from ._style import fmt_time
+from .camera import _up_for
 
 _SKY = "#101014"
 #: Neighbouring points farther apart than this on the sky are not joined by a line (the
@@ -190,13 +191,6 @@ def _default_camera(mesh, motion, times, up, method):
                 axis = -axis
             ext = float(np.degrees(np.max(angular_separation(d, axis))))
     return axis, float(np.clip(2.2 * ext, 2.0, 360.0))
-
-
-def _up_for(direction, up):
-    if up is not None:
-        return as_vector3("up", up)
-    f = direction / np.linalg.norm(direction)
-    return np.array([0.0, 1.0, 0.0]) if abs(f[2]) > 0.99 else np.array([0.0, 0.0, 1.0])
 
 
 def line_images(mesh, motion, t_obs, *, direction=None, up=None, fov_deg=None, cols=None,

@@ -67,9 +67,6 @@ class TerrellViews:
     distance: float
     t_obs: float
 
-    #: The names of the four images, in order.
-    NAMES = ("rest", "squashed", "true", "turned")
-
     @property
     def images(self):
         """``(rest, squashed, true, turned)``."""
@@ -213,11 +210,12 @@ def terrell_views(body, beta, distance, *, texture=None, emission=None, size=(12
     cam_type = AngularCamera if projection == "angular" else PinholeCamera
     camera = cam_type([0.0, 1.0, 0.0], up=[0.0, 0.0, 1.0], fov_deg=fov_deg)
 
-    gamma = 1.0 / np.sqrt((1.0 - b) * (1.0 + b))
+    at = [0.0, d, 0.0]
+    moving = Inertial([b, 0.0, 0.0], a=at)
+    gamma = float(moving.gamma)
     turn = float(np.arcsin(b))
     R = _rotation_z(turn)
     squash = np.array([1.0 / gamma, 1.0, 1.0])
-    at = [0.0, d, 0.0]
     still = Inertial([0.0, 0.0, 0.0], a=at)
     rest = Body((V, F), still, texture=texture, emission=emission)
     tex, emi, n_own = rest.texture, rest.emission, rest.face_normals
@@ -232,7 +230,7 @@ def terrell_views(body, beta, distance, *, texture=None, emission=None, size=(12
         rest,
         Body((V * squash, F), still, texture=squashed_texture, emission=emi,
              name=f"{rest.name}, squashed"),
-        Body((V, F), Inertial([b, 0.0, 0.0], a=at), texture=tex, emission=emi,
+        Body((V, F), moving, texture=tex, emission=emi,
              name=f"{rest.name}, moving"),
         Body((V @ R.T, F), still, texture=turned_texture, emission=_turned_emission(emi, R),
              name=f"{rest.name}, turned"),
@@ -240,4 +238,4 @@ def terrell_views(body, beta, distance, *, texture=None, emission=None, size=(12
     exposure = exposure_for([emi])
     images = [render(x, camera, d, size=size, effects=effects, supersample=supersample,
                      exposure=exposure) for x in bodies]
-    return TerrellViews(*images, beta=b, gamma=float(gamma), turn=turn, distance=d, t_obs=d)
+    return TerrellViews(*images, beta=b, gamma=gamma, turn=turn, distance=d, t_obs=d)
