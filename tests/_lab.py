@@ -246,12 +246,18 @@ def lab_context(lab, browser, viewport=None, blocked=None):
 
 
 # --------------------------------------------------------------------------- page helpers
-KERNEL_IDLE = """() => {
-    const w = window.jupyterapp && window.jupyterapp.shell.currentWidget;
-    const k = w && w.sessionContext && w.sessionContext.session
-              && w.sessionContext.session.kernel;
+# The notebook panel of ``path`` (relative to the lab's root) in the page's main area,
+# found by its path. Not ``shell.currentWidget``: that stays null until the panel has had
+# the focus, which a notebook opened in a busy background page may never get (CI: a Run
+# All waited 600 s on 'no current widget' while its notebook was open on screen).
+PANEL = """(path) => (window.jupyterapp ? Array.from(window.jupyterapp.shell.widgets('main'))
+    : []).find((w) => w.context && w.context.path === path && w.sessionContext) || null"""
+
+KERNEL_IDLE = f"""(path) => {{
+    const w = ({PANEL})(path);
+    const k = w && w.sessionContext.session && w.sessionContext.session.kernel;
     return !!k && k.connectionStatus === 'connected' && k.status === 'idle';
-}"""
+}}"""
 
 ALL_EXECUTED = """() => {
     const cells = Array.from(document.querySelectorAll('.jp-Notebook .jp-CodeCell'));
@@ -259,18 +265,19 @@ ALL_EXECUTED = """() => {
         (c.querySelector('.jp-InputPrompt') || {}).textContent || ''));
 }"""
 
-EXECUTE = """async (code) => {
-    const k = window.jupyterapp.shell.currentWidget.sessionContext.session.kernel;
-    const future = k.requestExecute({code, store_history: false});
+# Runs ``code`` in the kernel of the notebook ``path``; the error ('name: value') or null.
+EXECUTE = f"""async ([path, code]) => {{
+    const k = ({PANEL})(path).sessionContext.session.kernel;
+    const future = k.requestExecute({{code, store_history: false}});
     let error = null;
-    future.onIOPub = (msg) => {
-        if (msg.header.msg_type === 'error') {
+    future.onIOPub = (msg) => {{
+        if (msg.header.msg_type === 'error') {{
             error = msg.content.ename + ': ' + msg.content.evalue;
-        }
-    };
+        }}
+    }};
     await future.done;
     return error;
-}"""
+}}"""
 
 ERRORS = """() => Array.from(document.querySelectorAll(
     '.jp-OutputArea-output[data-mime-type="application/vnd.jupyter.stderr"], ' +
@@ -290,19 +297,30 @@ def open_notebook(lab, context, relpath, wait=True):
     page.errors = []
     page.on("pageerror", lambda exc: page.errors.append(str(exc)))
     page.t0, page.phases = time.monotonic(), {}
+    page.nb_path = str(relpath)
     page.goto(f"{lab.base}/lab/workspaces/{uuid.uuid4().hex}/tree/"
               f"{urllib.parse.quote(str(relpath))}?reset&token={lab.token}")
     if wait:
-        page.wait_for_function(KERNEL_IDLE, timeout=WAIT_MS)
+        page.wait_for_function(KERNEL_IDLE, arg=page.nb_path, timeout=WAIT_MS)
         mark(page, "open")
         lab.track()
     return page
 
 
 def run_all(page):
-    """Clear every output of the page's notebook, then run all its cells (no wait)."""
-    page.evaluate("() => window.jupyterapp.commands.execute('notebook:clear-all-cell-outputs')")
-    page.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
+    """Clear every output of the page's notebook, then run all its cells (no wait).
+
+    The commands name the notebook's panel (``semanticWidget``), so they act on it even
+    if it is not JupyterLab's current widget.
+    """
+    for command in ("notebook:clear-all-cell-outputs", "notebook:run-all-cells"):
+        page.evaluate(f"(path) => window.jupyterapp.commands.execute('{command}', "
+                      f"{{semanticWidget: ({PANEL})(path).id}})", page.nb_path)
+
+
+def execute(page, code):
+    """Run ``code`` in the kernel of the page's notebook; its error ('name: value') or None."""
+    return page.evaluate(EXECUTE, [page.nb_path, code])
 
 
 def open_and_run(lab, context, notebook):
@@ -313,7 +331,7 @@ def open_and_run(lab, context, notebook):
     """
     page = open_notebook(lab, context, notebook.name, wait=False)
     try:
-        page.wait_for_function(KERNEL_IDLE, timeout=WAIT_MS)
+        page.wait_for_function(KERNEL_IDLE, arg=page.nb_path, timeout=WAIT_MS)
         mark(page, "open")
         lab.track()
         run_all(page)

@@ -36,6 +36,7 @@ from _lab import (
     ARTIFACTS,
     ERRORS,
     KERNEL_IDLE,
+    PANEL,
     lab_context,
     launch_chromium,
     open_notebook,
@@ -82,23 +83,27 @@ _INIT = """(() => {
     document.addEventListener('webglcontextlost', () => { rc.lost += 1; }, true);
 })();"""
 
-_RUN_ALL = """() => {
-    window.__rcRun = {done: false};
-    window.jupyterapp.commands.execute('notebook:clear-all-cell-outputs');
-    window.jupyterapp.commands.execute('notebook:run-all-cells').then(
-        (ok) => { window.__rcRun = {done: true, ok}; },
-        (err) => { window.__rcRun = {done: true, ok: false, error: String(err)}; });
-}"""
+# Clears the outputs of the notebook ``path`` and runs all its cells; the commands name
+# its panel, which need not be JupyterLab's current widget (see tests/_lab.py's PANEL).
+_RUN_ALL = f"""(path) => {{
+    window.__rcRun = {{done: false}};
+    const app = window.jupyterapp, id = ({PANEL})(path).id;
+    app.commands.execute('notebook:clear-all-cell-outputs', {{semanticWidget: id}});
+    app.commands.execute('notebook:run-all-cells', {{semanticWidget: id}}).then(
+        (ok) => {{ window.__rcRun = {{done: true, ok}}; }},
+        (err) => {{ window.__rcRun = {{done: true, ok: false, error: String(err)}}; }});
+}}"""
 
-# What the page knows of its notebook's kernel (for a failure message).
-_KERNEL_STATE = """() => { const app = window.jupyterapp; if (!app) return 'no app';
-    const w = app.shell.currentWidget; if (!w) return 'no current widget';
-    const sc = w.sessionContext; if (!sc) return `widget ${w.id} has no session context`;
-    const k = sc.session && sc.session.kernel;
-    if (!k) return `no kernel; display status ${sc.kernelDisplayStatus}`;
-    return `kernel ${k.connectionStatus}, ${k.status}`; }"""
+# What the page knows of the notebook's kernel (for a failure message).
+_KERNEL_STATE = f"""(path) => {{ const app = window.jupyterapp; if (!app) return 'no app';
+    const w = ({PANEL})(path);
+    if (!w) return 'no notebook panel for ' + path + ' (main area: ' + Array.from(
+        app.shell.widgets('main')).map((x) => x.id).join(', ') + ')';
+    const sc = w.sessionContext, k = sc.session && sc.session.kernel;
+    if (!k) return `no kernel; display status ${{sc.kernelDisplayStatus}}`;
+    return `kernel ${{k.connectionStatus}}, ${{k.status}}`; }}"""
 
-_RUN_DONE = f"""() => !!(window.__rcRun && window.__rcRun.done) && ({KERNEL_IDLE})()"""
+_RUN_DONE = f"""(path) => !!(window.__rcRun && window.__rcRun.done) && ({KERNEL_IDLE})(path)"""
 
 # The page's plotly figures and WebGL contexts.
 _STATE = """() => {
@@ -161,11 +166,11 @@ def context(lab):
             ctx.close()
 
 
-def _poll(page, js):
-    """``page.evaluate(js)``, or None while the page is between two documents (JupyterLab
+def _poll(page, js, arg=None):
+    """``page.evaluate(js, arg)``, or None while the page is between two documents (JupyterLab
     rewrites its URL once after ``?reset``, which destroys the first execution context)."""
     try:
-        return page.evaluate(js)
+        return page.evaluate(js, arg)
     except Exception as exc:
         if "Execution context was destroyed" in str(exc):
             return None
@@ -188,15 +193,15 @@ class _Run:
         """Advance if the current phase's condition holds; True once checked."""
         page, now = self.page, time.monotonic()
         if self.phase == "open":
-            if _poll(page, KERNEL_IDLE):
+            if _poll(page, KERNEL_IDLE, self.rel):
                 lab.track()
-                page.evaluate(_RUN_ALL)
+                page.evaluate(_RUN_ALL, self.rel)
                 self.phase, self.t_phase = "run", now
             elif now - self.t_phase > RUN_S:
                 return self._finish("the notebook's kernel never became idle: "
-                                    f"{_poll(page, _KERNEL_STATE)}")
+                                    f"{_poll(page, _KERNEL_STATE, self.rel)}")
         elif self.phase == "run":
-            if _poll(page, _RUN_DONE):
+            if _poll(page, _RUN_DONE, self.rel):
                 lab.track()
                 self.t_run = now - self.t0
                 self.phase, self.t_phase = "draw", now

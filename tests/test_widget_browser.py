@@ -38,8 +38,8 @@ import pytest
 from _lab import (
     ARTIFACTS,
     ERRORS,
-    EXECUTE,
     WAIT_MS,
+    execute,
     fail_with_page,
     lab_context,
     launch_chromium,
@@ -199,7 +199,7 @@ def test_every_explorer_renders_all_traces(lab, context, expected, cpu_load):
             # the kernel -> browser updates arrive: every figure follows a t_obs change
             code = "\n".join(f"explorers[{k!r}].controls['t_obs'].value = {v!r}"
                              for k, v in NEW_T_OBS.items())
-            assert page.evaluate(EXECUTE, code) is None
+            assert execute(page, code) is None
             try:
                 page.wait_for_function(
                     f"(exp) => {{ const s = ({_EXPLORERS_STATE})(); return Object.keys(exp)"
@@ -233,7 +233,7 @@ def test_every_explorer_renders_all_traces(lab, context, expected, cpu_load):
                 page.screenshot(path=str(ARTIFACTS / f"explorers_{cpu_load}.png"))
             # the next repetition: a fresh page on the same kernel, no widget left in it
             close = "import ipywidgets\nipywidgets.Widget.close_all()"
-            assert page.evaluate(EXECUTE, close) is None
+            assert execute(page, close) is None
             passed = True
         finally:
             page.close()
