@@ -711,8 +711,15 @@ def aberrate(direction, beta, return_doppler=False):
     """
     u = _unit("direction", direction)
     beta, omb2 = _checked_omb2(beta)
-    b = _norm(beta)
-    bhat = np.where((b > 0)[..., None], beta / np.where(b > 0, b, 1.0)[..., None], [1.0, 0, 0])
+    # |beta| and its direction from beta scaled by its largest component: for |beta| below
+    # ~1e-154, beta.beta is subnormal (or 0) and its square root keeps only a few digits,
+    # which made bhat a non-unit vector and n wrong by up to 1e-8 (found by hypothesis)
+    big = np.max(np.abs(beta), axis=-1)
+    moving = big > 0
+    scaled = beta / np.where(moving, big, 1.0)[..., None]
+    sn = np.where(moving, _norm(scaled), 1.0)
+    b = big * sn
+    bhat = np.where(moving[..., None], scaled / sn[..., None], [1.0, 0, 0])
     g = 1.0 / np.sqrt(omb2)
     c = np.einsum("...i,...i->...", bhat, u)
     cross = np.cross(bhat, u)

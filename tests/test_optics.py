@@ -9,7 +9,7 @@ brute-force maximisation.
 import mpmath as mp
 import numpy as np
 import pytest
-from hypothesis import assume, given
+from hypothesis import assume, example, given
 from hypothesis import strategies as st
 from scipy.integrate import quad
 from scipy.optimize import minimize_scalar
@@ -211,6 +211,9 @@ def rest_frame_photon(m, ev):
 
 
 @given(unit, speed, vec10, vec10, st.floats(-50, 50))
+# found by hypothesis: |beta|^2 subnormal made aberrate's direction wrong by 1e-8
+@example(np.array([np.sqrt(3) / 2, 0.0, 0.5]), 1.1881116556258015e-158, np.zeros(3),
+         np.array([0.0, 0.0, 1.0]), 0.0)
 def test_aberrated_rest_frame_direction_is_minus_x_app(direction, s, a, xp, t_obs):
     # the paper's claim after eq. (doppler13) (erratum 36)
     m = rc.Inertial(s * direction, a)

@@ -3,8 +3,11 @@
 Every shape keeps all its triangles, outward, from 1e-300 to 1e300; read_mesh drops the
 triangles it documents as dropped and refuses a file with none left; circle fits take
 directions of any length; the Doppler factor and apparent velocity of a point next to
-the observer are those of the limit, not 1/gamma.
+the observer are those of the limit, not 1/gamma; aberration is right at every speed, down
+to |beta| = 1e-300.
 """
+
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -163,3 +166,28 @@ def test_doppler_and_apparent_velocity_right_next_to_the_observer(d):
         np.testing.assert_allclose(va, [v, 0, 0], rtol=8 * EPS)
         mb = rc.BornRigid(1.0, v0=b, x0=[side * d, 0, 0])
         assert float(rc.doppler_factor(mb, [0, 0, 0], 0.0)) == pytest.approx(D, rel=8 * EPS)
+
+
+@pytest.mark.parametrize("speed", [1e-300, 1e-200, 1e-160, 1.1881116556258015e-158, 1e-155,
+                                   1e-150, 1e-8, 0.6, 1 - 1e-12])
+@pytest.mark.parametrize("u", [[0.1, 0.0, -1.0], [-1.0, 0.2, 0.3], [0.0, 1.0, 0.0]])
+def test_aberration_at_every_speed(speed, u):
+    """aberrate against the boosted null vector k = (1, u) written out here, from tiny
+    speeds (|beta|^2 subnormal or zero: the direction must not move by more than rounding;
+    hypothesis found a 1e-8 error at |beta| = 1.2e-158) to near c."""
+    beta = speed * np.array([np.sqrt(3) / 2, 0.0, 0.5])
+    u = np.array(u) / np.linalg.norm(u)
+    n, D = rc.aberrate(u, beta, return_doppler=True)
+    # the lab-frame null vector of a photon along u in the moving frame: Lorentz boost by
+    # -beta, with beta.beta, gamma - 1 and gamma beta.u kept apart (no cancellation)
+    # 1 - |beta|^2 of the rounded components, exactly (Fractions): near c it is not
+    # 1 - speed^2, and D and gamma depend on it to 1e-4 at |beta| = 1 - 1e-12
+    omb2 = float(1 - sum(Fraction(float(x)) ** 2 for x in beta))
+    b = np.sqrt(float(sum(Fraction(float(x / speed)) ** 2 for x in beta))) * speed
+    bhat = (beta / speed) / np.linalg.norm(beta / speed)
+    g = 1 / np.sqrt(omb2)
+    c = bhat @ u
+    k0 = g * (1 + b * c)
+    k = u + ((g - 1) * c + g * b) * bhat
+    assert float(D) == pytest.approx(k0, rel=8 * EPS)
+    np.testing.assert_allclose(n, k / np.linalg.norm(k), rtol=0, atol=16 * EPS * g)
