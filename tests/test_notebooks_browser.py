@@ -48,9 +48,10 @@ RUN_ALL = os.environ.get("CI") == "true" or os.environ.get("RELCOURSE_NOTEBOOK_B
 
 pytestmark = [
     pytest.mark.browser,
-    # Run All of the 13 notebooks takes 8-10 minutes on a 2-core machine: CI runs it
-    # (CI=true); a local `pytest` skips it unless RELCOURSE_NOTEBOOK_BROWSER=1.
-    pytest.mark.skipif(not RUN_ALL, reason="Run All of every notebook in JupyterLab (8-10 "
+    # Run All of the 13 notebooks takes 4 minutes alone on a 2-core machine, up to 14 in
+    # the full suite: CI runs it (CI=true); a local `pytest` skips it unless
+    # RELCOURSE_NOTEBOOK_BROWSER=1.
+    pytest.mark.skipif(not RUN_ALL, reason="Run All of every notebook in JupyterLab (4-14 "
                        "min): runs under CI=true or with RELCOURSE_NOTEBOOK_BROWSER=1"),
 ]
 
