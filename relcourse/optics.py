@@ -52,6 +52,7 @@ import numpy as np
 from .appearance import doppler_factor
 from .errors import RelativityError, _Immutable, as_real_array, as_vector3, frozen
 from .kinematics import _checked_omb2
+from .motion import _unit_and_norm
 
 #: Visible range (nm) of the shipped CIE table; wavelengths outside it are shown black.
 VISIBLE_NM = (380.0, 780.0)
@@ -711,15 +712,10 @@ def aberrate(direction, beta, return_doppler=False):
     """
     u = _unit("direction", direction)
     beta, omb2 = _checked_omb2(beta)
-    # |beta| and its direction from beta scaled by its largest component: for |beta| below
-    # ~1e-154, beta.beta is subnormal (or 0) and its square root keeps only a few digits,
-    # which made bhat a non-unit vector and n wrong by up to 1e-8 (found by hypothesis)
-    big = np.max(np.abs(beta), axis=-1)
-    moving = big > 0
-    scaled = beta / np.where(moving, big, 1.0)[..., None]
-    sn = np.where(moving, _norm(scaled), 1.0)
-    b = big * sn
-    bhat = np.where(moving[..., None], scaled / sn[..., None], [1.0, 0, 0])
+    # |beta| and its direction without underflow: for |beta| below ~1e-154, beta.beta is
+    # subnormal and beta / sqrt(beta.beta) was not a unit vector (n wrong by 1e-8)
+    bhat, b = _unit_and_norm(beta)
+    bhat = np.where((b > 0)[..., None], bhat, [1.0, 0, 0])
     g = 1.0 / np.sqrt(omb2)
     c = np.einsum("...i,...i->...", bhat, u)
     cross = np.cross(bhat, u)

@@ -307,15 +307,22 @@ def open_notebook(lab, context, relpath, wait=True):
     return page
 
 
-def run_all(page):
-    """Clear every output of the page's notebook, then run all its cells (no wait).
+# Clears the outputs of the notebook ``path`` and runs all its cells; records in
+# ``window.__rcRun`` when Run All has finished and how. The commands name the notebook's
+# panel (``semanticWidget``), so they act on it even if it is not the current widget.
+RUN_ALL = f"""(path) => {{
+    window.__rcRun = {{done: false}};
+    const app = window.jupyterapp, id = ({PANEL})(path).id;
+    app.commands.execute('notebook:clear-all-cell-outputs', {{semanticWidget: id}});
+    app.commands.execute('notebook:run-all-cells', {{semanticWidget: id}}).then(
+        (ok) => {{ window.__rcRun = {{done: true, ok}}; }},
+        (err) => {{ window.__rcRun = {{done: true, ok: false, error: String(err)}}; }});
+}}"""
 
-    The commands name the notebook's panel (``semanticWidget``), so they act on it even
-    if it is not JupyterLab's current widget.
-    """
-    for command in ("notebook:clear-all-cell-outputs", "notebook:run-all-cells"):
-        page.evaluate(f"(path) => window.jupyterapp.commands.execute('{command}', "
-                      f"{{semanticWidget: ({PANEL})(path).id}})", page.nb_path)
+
+def run_all(page):
+    """Clear every output of the page's notebook, then run all its cells (no wait)."""
+    page.evaluate(RUN_ALL, page.nb_path)
 
 
 def execute(page, code):

@@ -40,6 +40,7 @@ from _lab import (
     lab_context,
     launch_chromium,
     open_notebook,
+    run_all,
     run_lab,
 )
 from conftest import require_chromium
@@ -83,17 +84,6 @@ _INIT = """(() => {
     };
     document.addEventListener('webglcontextlost', () => { rc.lost += 1; }, true);
 })();"""
-
-# Clears the outputs of the notebook ``path`` and runs all its cells; the commands name
-# its panel, which need not be JupyterLab's current widget (see tests/_lab.py's PANEL).
-_RUN_ALL = f"""(path) => {{
-    window.__rcRun = {{done: false}};
-    const app = window.jupyterapp, id = ({PANEL})(path).id;
-    app.commands.execute('notebook:clear-all-cell-outputs', {{semanticWidget: id}});
-    app.commands.execute('notebook:run-all-cells', {{semanticWidget: id}}).then(
-        (ok) => {{ window.__rcRun = {{done: true, ok}}; }},
-        (err) => {{ window.__rcRun = {{done: true, ok: false, error: String(err)}}; }});
-}}"""
 
 # What the page knows of the notebook's kernel (for a failure message).
 _KERNEL_STATE = f"""(path) => {{ const app = window.jupyterapp; if (!app) return 'no app';
@@ -196,7 +186,7 @@ class _Run:
         if self.phase == "open":
             if _poll(page, KERNEL_IDLE, self.rel):
                 lab.track()
-                page.evaluate(_RUN_ALL, self.rel)
+                run_all(page)
                 self.phase, self.t_phase = "run", now
             elif now - self.t_phase > RUN_S:
                 return self._finish("the notebook's kernel never became idle: "

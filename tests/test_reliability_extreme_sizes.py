@@ -178,12 +178,12 @@ def test_aberration_at_every_speed(speed, u):
     beta = speed * np.array([np.sqrt(3) / 2, 0.0, 0.5])
     u = np.array(u) / np.linalg.norm(u)
     n, D = rc.aberrate(u, beta, return_doppler=True)
-    # the lab-frame null vector of a photon along u in the moving frame: Lorentz boost by
-    # -beta, with beta.beta, gamma - 1 and gamma beta.u kept apart (no cancellation)
-    # 1 - |beta|^2 of the rounded components, exactly (Fractions): near c it is not
-    # 1 - speed^2, and D and gamma depend on it to 1e-4 at |beta| = 1 - 1e-12
+    # the lab-frame null vector of a photon along u in the moving frame (a boost by -beta,
+    # gamma - 1 and gamma |beta| kept apart). 1 - |beta|^2 is that of the rounded
+    # components, exactly (Fractions): near c it is not 1 - speed^2, and D depends on it
+    # to 1e-4 at |beta| = 1 - 1e-12
     omb2 = float(1 - sum(Fraction(float(x)) ** 2 for x in beta))
-    b = np.sqrt(float(sum(Fraction(float(x / speed)) ** 2 for x in beta))) * speed
+    b = np.linalg.norm(beta / speed) * speed
     bhat = (beta / speed) / np.linalg.norm(beta / speed)
     g = 1 / np.sqrt(omb2)
     c = bhat @ u
